@@ -41,6 +41,50 @@ impl ConstraintRows {
         self.offsets.push(self.entries.len());
     }
 
+    /// Appends `lengths.len()` rows, row k with `lengths[k]` entries, filled in parallel by
+    /// `f(k, scratch, out)`, which writes row k's entries into `out` and returns its residual
+    /// (see [`crate::parallel::fill_in_place`]: bitwise the same for any thread count).
+    pub fn push_rows_parallel(
+        &mut self,
+        lengths: impl IntoIterator<Item = usize>,
+        f: impl Fn(usize, &mut Vec<Vector3<f64>>, &mut [(u32, Vector3<f64>)]) -> f64 + Sync + Send,
+    ) {
+        if self.offsets.is_empty() {
+            self.offsets.push(0);
+        }
+        let (first_row, first_offset) = (self.residuals.len(), self.offsets.len() - 1);
+        for length in lengths {
+            let end = self.offsets[self.offsets.len() - 1] + length;
+            self.offsets.push(end);
+        }
+        let rows = self.offsets.len() - 1 - first_offset;
+        let start = self.entries.len();
+        let total = self.offsets[self.offsets.len() - 1] - start;
+        self.residuals.resize(first_row + rows, 0.0);
+        // The new entries are initialised inside the parallel tasks, not by a serial zero-fill
+        // (which cost ≈ 6% of a (23,0) kernel call on one thread).
+        self.entries.reserve(total);
+        let spare = &mut self.entries.spare_capacity_mut()[..total];
+        crate::parallel::fill_in_place(
+            &self.offsets[first_offset..],
+            &mut self.residuals[first_row..],
+            spare,
+            |k, scratch, out| {
+                out.iter_mut().for_each(|e| {
+                    e.write((0, Vector3::zeros()));
+                });
+                // SAFETY: every element of `out` was initialised just above, and
+                // `MaybeUninit<T>` has the layout of `T`.
+                let out =
+                    unsafe { std::slice::from_raw_parts_mut(out.as_mut_ptr().cast(), out.len()) };
+                f(k, scratch, out)
+            },
+        );
+        // SAFETY: the row offsets partition the `total` new entries, and `fill_in_place`
+        // initialised every row's slice; it returned, so no task panicked half-way.
+        unsafe { self.entries.set_len(start + total) };
+    }
+
     /// Appends all rows of `other`.
     pub fn extend(&mut self, other: &ConstraintRows) {
         for r in 0..other.len() {
@@ -112,5 +156,52 @@ pub trait Constraint: Send + Sync {
     /// Largest |residual| accepted after a correction.
     fn tolerance(&self) -> f64 {
         1e-12
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn entry(row: usize, k: usize) -> (u32, Vector3<f64>) {
+        let v = ((row * 7 + k * 13) % 300) as u32;
+        (
+            v,
+            Vector3::new(1.0 / (row + 1) as f64, k as f64, -(row as f64).sin()),
+        )
+    }
+
+    // 700 rows (above the parallel threshold) of 3 to 6 entries, after one row pushed serially.
+    #[test]
+    fn rows_filled_in_parallel_equal_serial_pushes_for_any_thread_count() {
+        let length = |r: usize| 3 + r % 4;
+        let mut serial = ConstraintRows::new();
+        serial.push(0.25, [entry(9, 9)]);
+        for r in 0..700 {
+            serial.push(r as f64 * 0.5, (0..length(r)).map(|k| entry(r, k)));
+        }
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut rows = ConstraintRows::new();
+            rows.push(0.25, [entry(9, 9)]);
+            pool.install(|| {
+                rows.push_rows_parallel((0..700).map(length), |r, _, out| {
+                    assert_eq!(out.len(), length(r));
+                    assert!(out.iter().all(|e| e.0 == 0 && e.1 == Vector3::zeros()));
+                    for (k, e) in out.iter_mut().enumerate() {
+                        *e = entry(r, k);
+                    }
+                    r as f64 * 0.5
+                })
+            });
+            assert_eq!(rows.residuals, serial.residuals, "{threads} threads");
+            assert_eq!(rows.len(), 701);
+            for r in 0..rows.len() {
+                assert_eq!(rows.row(r), serial.row(r), "row {r}, {threads} threads");
+            }
+        }
     }
 }

@@ -247,6 +247,6 @@ mod tests {
             pairs.values
         );
         // The space has n − 1 dimensions: an invariant subspace is reached at the latest there.
-        assert!(pairs.converged && pairs.iterations <= n - 1);
+        assert!(pairs.converged && pairs.iterations < n);
     }
 }

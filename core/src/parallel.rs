@@ -121,6 +121,52 @@ pub fn sum_ordered(items: usize, f: impl Fn(usize, &mut Vec<V3>) -> f64 + Sync +
     chunks.iter().flat_map(|c| &c.values).sum()
 }
 
+/// Fills `values[i]` and item i's entries `entries[offsets[i] − offsets[0]..offsets[i+1] − offsets[0]]`
+/// with `f(i, scratch, out)` for every item i < `values.len()`, in parallel chunks of `CHUNK`
+/// items that write straight into the caller's buffers (one parallel region, no copy). Each
+/// item runs the same sequential code whatever the thread count, so the result is bitwise fixed.
+pub fn fill_in_place<T: Send>(
+    offsets: &[usize],
+    values: &mut [f64],
+    entries: &mut [T],
+    f: impl Fn(usize, &mut Vec<V3>, &mut [T]) -> f64 + Sync + Send,
+) {
+    let items = values.len();
+    assert_eq!(
+        offsets.len(),
+        items + 1,
+        "one offset per item and one past the end"
+    );
+    assert_eq!(
+        entries.len(),
+        offsets[items] - offsets[0],
+        "entries must match the offsets"
+    );
+    let mut tasks = Vec::with_capacity(items.div_ceil(CHUNK));
+    let (mut rest_values, mut rest_entries) = (values, entries);
+    for start in (0..items).step_by(CHUNK) {
+        let end = (start + CHUNK).min(items);
+        let (v, vr) = rest_values.split_at_mut(end - start);
+        let (e, er) = rest_entries.split_at_mut(offsets[end] - offsets[start]);
+        tasks.push((start, v, e));
+        (rest_values, rest_entries) = (vr, er);
+    }
+    let task = |(start, v, e): (usize, &mut [f64], &mut [T])| {
+        let base = offsets[start];
+        let mut scratch = Vec::with_capacity(16);
+        for (k, value) in v.iter_mut().enumerate() {
+            let item = start + k;
+            let out = &mut e[offsets[item] - base..offsets[item + 1] - base];
+            *value = f(item, &mut scratch, out);
+        }
+    };
+    if items >= PARALLEL_THRESHOLD {
+        tasks.into_par_iter().for_each(task);
+    } else {
+        tasks.into_iter().for_each(task);
+    }
+}
+
 /// The fixed layout of items' gradient entries: item i owns entries `offsets[i]..offsets[i+1]`;
 /// each vertex lists its entries, as (chunk, index in the chunk), in increasing order.
 #[derive(Clone, Debug, Default)]

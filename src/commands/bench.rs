@@ -1,15 +1,12 @@
-//! `epivm bench kernels|relax [--quick] [--out DIR]`: the kernel benchmark (energy, gradient and
-//! volume-constraint rows, what one step needs, on Caspar–Klug shells with 1 and 2 threads) and
-//! the relaxation benchmark (every solver to several force tolerances; see [`super::bench_relax`]).
+//! `epivm bench kernels|relax [--quick] [--out DIR]`: the kernel benchmark (see
+//! [`super::bench_kernels`]) and the relaxation benchmark (every solver to several force
+//! tolerances; see [`super::bench_relax`]), with the helpers both share.
 //! Both print a table and write CSV (and the relaxation a PNG) under `--out` (`docs/bench`).
 
-use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
 
 use epivm_core::error::EpivmError;
-use epivm_core::prelude::*;
 use epivm_core::scene::Scene;
 use epivm_core::simulation::Simulation;
 
@@ -50,7 +47,7 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, EpivmError> {
     // Sequential sparse Cholesky, as in `Simulation::run`: the threads go to the kernels.
     faer::set_global_parallelism(faer::Par::Seq);
     match args.what {
-        BenchWhat::Kernels(o) => kernels(&o),
+        BenchWhat::Kernels(o) => super::bench_kernels::kernels(&o),
         BenchWhat::Relax(o) => super::bench_relax::relax(&o),
     }
 }
@@ -71,59 +68,6 @@ pub fn build(text: &str) -> Result<Simulation, EpivmError> {
     let (system, state) = (&mut simulation.system, &mut simulation.state);
     system.restore(&mut state.positions, 0)?;
     Ok(simulation)
-}
-
-/// One kernel call: what every solver step evaluates at least once.
-pub fn kernel(system: &mut System, x: &[Vector3<f64>]) -> f64 {
-    let eval = system.evaluate(x);
-    let (rows, _) = system.constraint_rows(x);
-    black_box(&eval.gradient);
-    eval.energy + rows.residuals.iter().sum::<f64>()
-}
-
-/// Floating-point operations of one kernel call, counted from the kernels' source: the area and
-/// its gradient cost ≈ 74 per face vertex (62 per fan triangle, the centroid's share, the
-/// tension and the scatter), a face's volume term and its gradient ≈ 57 per face vertex.
-pub fn kernel_flops(index: &MeshIndex) -> f64 {
-    let area: usize = (0..index.face_count())
-        .map(|f| index.face_vertices(f).len())
-        .sum();
-    let volume: usize = (0..index.cell_count())
-        .flat_map(|c| {
-            index
-                .cell_faces(c)
-                .map(|(f, _)| index.face_vertices(f).len())
-        })
-        .sum();
-    74.0 * area as f64 + 57.0 * volume as f64
-}
-
-/// Median seconds of `f(k)` for each variant k < `variants`, timed alternately (load on a shared
-/// machine hits all alike) over rounds filling about `budget` seconds (at least 9), after two
-/// warm-up calls each.
-pub fn median_seconds(budget: f64, variants: usize, mut f: impl FnMut(usize)) -> (Vec<f64>, usize) {
-    let start = Instant::now();
-    for k in (0..variants).chain(0..variants) {
-        f(k);
-    }
-    let round = start.elapsed().as_secs_f64().max(1e-9) / 2.0;
-    let rounds = ((budget / round) as usize).clamp(9, 20_000);
-    let mut times = vec![Vec::with_capacity(rounds); variants];
-    for _ in 0..rounds {
-        for (k, t) in times.iter_mut().enumerate() {
-            let clock = Instant::now();
-            f(k);
-            t.push(clock.elapsed().as_secs_f64());
-        }
-    }
-    let medians = times
-        .iter_mut()
-        .map(|t| {
-            t.sort_by(f64::total_cmp);
-            t[rounds / 2]
-        })
-        .collect();
-    (medians, rounds)
 }
 
 /// The 1-minute load average (other processes compete for the cores on a shared machine).
@@ -151,63 +95,6 @@ pub fn write_csv(dir: &Path, name: &str, lines: &[String]) -> Result<PathBuf, Ep
     Ok(path)
 }
 
-fn kernels(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
-    let sizes: &[i64] = if options.quick {
-        &[5, 8, 12]
-    } else {
-        &[5, 8, 12, 16, 23]
-    };
-    let budget = if options.quick { 0.2 } else { 1.5 };
-    let pools: Vec<(usize, rayon::ThreadPool)> = [1, 2]
-        .into_iter()
-        .map(|n| {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build();
-            pool.map(|p| (n, p)).map_err(|e| EpivmError::io("rayon", e))
-        })
-        .collect::<Result<_, _>>()?;
-    let mut csv = vec!["shell,cells,vertices,faces,threads,repetitions,median_seconds,cells_per_second,speedup,flops_per_cell,gflops".to_owned()];
-    let mut times: Vec<Vec<(f64, f64)>> = vec![Vec::new(); pools.len()];
-    let load = load_average();
-    println!("shell     cells  threads     median    cells/s  speed-up  GFLOP/s");
-    for &h in sizes {
-        let mut simulation = build(&shell_scene(h, 1.0, "(name: \"lbfgs\")"))?;
-        let x = simulation.state.positions.clone();
-        let system = &mut simulation.system;
-        let cells = system.index.cell_count();
-        let flops = kernel_flops(&system.index) / cells as f64;
-        let (medians, reps) = median_seconds(budget, pools.len(), |k| {
-            pools[k].1.install(|| black_box(kernel(system, &x)));
-        });
-        let index = &system.index;
-        for (k, (threads, _)) in pools.iter().enumerate() {
-            let median = medians[k];
-            let rate = cells as f64 / median;
-            let (speedup, gflops) = (medians[0] / median, rate * flops * 1e-9);
-            times[k].push((cells as f64, median));
-            println!(
-                "({h:>2},0) {cells:>7} {threads:>8} {:>8.3} ms {rate:>10.0} {speedup:>9.2} {gflops:>8.2}",
-                median * 1e3
-            );
-            csv.push(format!(
-                "\"({h},0)\",{cells},{},{},{threads},{reps},{median:.6e},{rate:.1},{speedup:.3},{flops:.0},{gflops:.3}",
-                index.vertex_count(),
-                index.face_count()
-            ));
-        }
-    }
-    for (k, (threads, _)) in pools.iter().enumerate() {
-        let slope = log_slope(&times[k]);
-        println!("{threads} thread(s): kernel time grows like cells^{slope:.3}");
-    }
-    println!(
-        "load average before/after: {load:.2} / {:.2}",
-        load_average()
-    );
-    let path = write_csv(&options.out, "kernels.csv", &csv)?;
-    println!("-> {}", path.display());
-    Ok(ExitCode::SUCCESS)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -219,17 +106,5 @@ mod tests {
             .map(|&x: &f64| (x, 3.0 * x.powf(1.25)))
             .collect();
         assert!((log_slope(&points) - 1.25).abs() < 1e-12);
-    }
-
-    #[test]
-    fn a_small_shell_kernel_is_finite_and_counts_one_gradient_per_call() {
-        let mut simulation = build(&shell_scene(2, 1.0, "(name: \"lbfgs\")")).unwrap();
-        let x = simulation.state.positions.clone();
-        let before = simulation.system.gradient_evaluations;
-        assert!(kernel(&mut simulation.system, &x).is_finite());
-        assert_eq!(simulation.system.gradient_evaluations, before + 1);
-        // A (2,0) shell: 42 cells, mostly hexagonal prisms of 8 faces: a few thousand flops each.
-        let per_cell = kernel_flops(&simulation.system.index) / 42.0;
-        assert!((2000.0..6000.0).contains(&per_cell), "{per_cell}");
     }
 }

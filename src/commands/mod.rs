@@ -2,6 +2,8 @@
 
 /// `epivm bench`: kernel throughput and the solvers' speed–accuracy benchmark.
 pub mod bench;
+/// `epivm bench kernels`: energy + gradient + volume rows per shell size, 1 and 2 threads.
+pub mod bench_kernels;
 /// `epivm bench relax`: every solver to several force tolerances against a reference.
 pub mod bench_relax;
 pub mod check;

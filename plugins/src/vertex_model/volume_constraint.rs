@@ -5,7 +5,6 @@
 //! Cholesky) and removes volume drift by Newton steps along the gradients (paper, supplement IV).
 
 use epivm_core::geometry::cell_volume_with_gradient;
-use epivm_core::parallel::fill_chunks;
 use epivm_core::prelude::*;
 use serde::Deserialize;
 
@@ -58,26 +57,19 @@ impl Constraint for VolumeConstraint {
 
     fn evaluate(&self, config: &Configuration, rows: &mut ConstraintRows) {
         let index = config.index;
-        // Each cell's gradient fills its slice of its chunk's buffer (no allocation per cell).
-        let mut offsets = Vec::with_capacity(index.cell_count() + 1);
-        offsets.push(0);
-        for c in 0..index.cell_count() {
-            offsets.push(offsets[c] + index.cell_vertices(c).len());
-        }
-        let chunks = fill_chunks(&offsets, |c, scratch, out| {
+        // Each cell's row is written in place, in parallel chunks (no per-cell allocation or copy).
+        let lengths = (0..index.cell_count()).map(|c| index.cell_vertices(c).len());
+        rows.push_rows_parallel(lengths, |c, scratch, out| {
             let volume = cell_volume_with_gradient(index, config.positions, c, scratch);
-            out.copy_from_slice(scratch);
+            for ((entry, &v), g) in out
+                .iter_mut()
+                .zip(index.cell_vertices(c))
+                .zip(scratch.iter())
+            {
+                *entry = (v, *g);
+            }
             volume - self.targets[c]
         });
-        for chunk in &chunks {
-            for (c, &residual) in chunk.items.clone().zip(&chunk.values) {
-                let gradient = chunk.item_entries(&offsets, c).iter().copied();
-                rows.push(
-                    residual,
-                    index.cell_vertices(c).iter().copied().zip(gradient),
-                );
-            }
-        }
     }
 
     fn tolerance(&self) -> f64 {
