@@ -30,7 +30,11 @@ fn quick_fig2_follows_the_linear_theory_at_small_strain_and_the_exact_law_at_lar
         "{stdout}"
     );
     let rows = read_csv(&dir.path().join("fig2.csv"));
-    assert_eq!(rows.len(), 3 * 2 * 2, "3 Γ × 2 modes × 2 strains");
+    assert_eq!(
+        rows.len(),
+        3 * 2 * 2 * 2,
+        "3 Γ × 2 sizes × 2 modes × 2 strains"
+    );
     for row in &rows {
         let measured = num(row, "measured_stress_secant");
         let uniaxial = row["mode"].starts_with("uniaxial");
@@ -48,6 +52,23 @@ fn quick_fig2_follows_the_linear_theory_at_small_strain_and_the_exact_law_at_lar
             assert!((measured / exact - 1.0).abs() < 0.05, "{row:?}");
             assert!(measured < num(row, "theory_linear"), "softening: {row:?}");
         }
+    }
+}
+
+// The free edges' share of a ratio falls as 1/√A; extrapolated over the (6, 6) and (8, 8)
+// plates it goes, and the stress secant follows the exact law of an infinite sheet within 1.5 %
+// (measured: ≤ 0.8 % here, ≤ 0.21 % over the full run's (10, 10) … (24, 28); the plates
+// themselves are up to 1.7 % off at ε = 0.1).
+#[test]
+fn quick_fig2_edge_extrapolation_recovers_the_exact_stress_secant() {
+    let dir = tempfile::tempdir().unwrap();
+    reproduce("fig2", dir.path());
+    let bulk = read_csv(&dir.path().join("fig2_bulk.csv"));
+    assert_eq!(bulk.len(), 3 * 2 * 2, "3 Γ × 2 modes × 2 strains");
+    for row in &bulk {
+        assert_eq!(num(row, "sizes"), 2.0, "{row:?}");
+        let deviation = num(row, "bulk_stress_secant_vs_exact");
+        assert!(deviation.abs() < 0.015, "{row:?}");
     }
 }
 

@@ -48,6 +48,9 @@ pub struct Setup {
     pub max_steps: usize,
     /// Load fractions σ/σ_crit of the flat plates whose Hessian spectrum brackets σ_crit.
     pub stability_fractions: Vec<f64>,
+    /// Further flat-plate sizes, each with its load fractions, for the threshold's size
+    /// dependence (the excess over Timoshenko shrinks as the plate grows).
+    pub threshold_sizes: Vec<((u32, u32), Vec<f64>)>,
 }
 
 pub fn setup(quick: bool) -> Setup {
@@ -60,6 +63,7 @@ pub fn setup(quick: bool) -> Setup {
             post: 2,
             max_steps: 5000,
             stability_fractions: vec![0.8, 1.2],
+            threshold_sizes: Vec::new(),
         }
     } else {
         Setup {
@@ -70,6 +74,12 @@ pub fn setup(quick: bool) -> Setup {
             post: 4,
             max_steps: 30000,
             stability_fractions: vec![0.85, 0.95, 1.05, 1.15],
+            // Brackets for excesses up to ≈ +50%, +35% and +20% (Γ = 1.3 the largest).
+            threshold_sizes: vec![
+                ((12, 13), vec![0.95, 1.15, 1.35, 1.55]),
+                ((20, 23), vec![0.95, 1.1, 1.25, 1.4]),
+                ((40, 46), vec![0.95, 1.1, 1.25]),
+            ],
         }
     }
 }
@@ -180,13 +190,19 @@ pub struct FlatSpectrum {
     pub converged: bool,
 }
 
-/// The load where the flat plate's lowest eigenvalue crosses zero: a line through (σ, λ1).
+/// The load where the flat plate's lowest eigenvalue crosses zero: interpolated linearly
+/// between the two loads that bracket the sign change, else a line through all (σ, λ1).
 pub fn hessian_zero_crossing(spectra: &[FlatSpectrum], plate: Plate) -> f64 {
-    let points: Vec<(f64, f64)> = spectra
+    let mut points: Vec<(f64, f64)> = spectra
         .iter()
         .filter(|s| s.plate == plate && s.converged)
         .map(|s| (s.sigma, s.lowest[0]))
         .collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some(w) = points.windows(2).find(|w| w[0].1 > 0.0 && w[1].1 <= 0.0) {
+        let ((s0, l0), (s1, l1)) = (w[0], w[1]);
+        return s0 + (s1 - s0) * l0 / (l0 - l1);
+    }
     let (a, b) = fit_line(&points);
     if points.len() < 2 || b >= 0.0 {
         return f64::NAN;
@@ -257,6 +273,14 @@ pub fn plates(setup: &Setup) -> Vec<Plate> {
         .collect()
 }
 
+/// The flat plates of [`Setup::threshold_sizes`], every Γ.
+pub fn threshold_plates(setup: &Setup) -> Vec<Plate> {
+    let sizes = setup.threshold_sizes.iter().map(|(size, _)| *size);
+    sizes
+        .flat_map(|(nx, ny)| GAMMAS.iter().map(move |&gamma| Plate { nx, ny, gamma }))
+        .collect()
+}
+
 /// Runs (or resumes) the sweep and fits the slopes.
 pub fn run(options: &Options) -> Result<Sweep, EpivmError> {
     let setup = setup(options.quick);
@@ -285,14 +309,33 @@ pub fn run(options: &Options) -> Result<Sweep, EpivmError> {
             points.push(point(plate, &extra, text));
         }
     }
+    for plate in threshold_plates(&setup) {
+        let fractions = &setup
+            .threshold_sizes
+            .iter()
+            .find(|(size, _)| *size == (plate.nx, plate.ny));
+        for &f in fractions.map_or(&[][..], |(_, f)| &f[..]) {
+            let sigma = (f * sigma_crit(plate) * 1e6).round() / 1e6;
+            let extra = [
+                ("sigma", format!("{sigma:.6}")),
+                ("analysis", "hessian".to_owned()),
+            ];
+            let text = flat_scene(plate, sigma, setup.max_steps, false);
+            points.push(point(plate, &extra, text));
+        }
+    }
     let mut results = super::run_points(points, options)?;
+    let all_plates: Vec<Plate> = plates(&setup)
+        .into_iter()
+        .chain(threshold_plates(&setup))
+        .collect();
     let spectra = results
         .iter()
         .filter(|r| param(r, "analysis") == "hessian")
         .filter_map(|r| {
-            let plate = plates(&setup)
-                .into_iter()
-                .find(|p| format!("{:?}", p.gamma) == param(r, "gamma"))?;
+            let plate = *all_plates.iter().find(|p| {
+                format!("{:?}", p.gamma) == param(r, "gamma") && p.size() == param(r, "size")
+            })?;
             let eigen = r
                 .summary
                 .as_ref()?
@@ -376,5 +419,31 @@ mod tests {
         // The theory is flat below σ_crit and buckled above it.
         assert_eq!(theory_amplitude(plate, 0.9 * sc, 0.48), 0.0);
         assert!(theory_amplitude(plate, 1.5 * sc, 0.48) > 0.0);
+    }
+
+    #[test]
+    fn the_zero_crossing_interpolates_the_bracketing_pair() {
+        let plate = Plate {
+            nx: 12,
+            ny: 13,
+            gamma: 1.0,
+        };
+        // λ1 curves in σ; only the two loads around the sign change decide the crossing.
+        let spectrum = |sigma: f64, l: f64| FlatSpectrum {
+            plate,
+            sigma,
+            lowest: [l, 1.0],
+            converged: true,
+        };
+        let spectra = [
+            spectrum(0.3, 9.0),
+            spectrum(1.0, 2.0),
+            spectrum(1.2, -2.0),
+            spectrum(2.0, -50.0),
+        ];
+        assert!((hessian_zero_crossing(&spectra, plate) - 1.1).abs() < 1e-12);
+        // Without a sign change, a line through all points (here: its zero at 0.5).
+        let unbracketed = [spectrum(0.1, 0.8), spectrum(0.3, 0.4)];
+        assert!((hessian_zero_crossing(&unbracketed, plate) - 0.5).abs() < 1e-12);
     }
 }

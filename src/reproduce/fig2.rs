@@ -13,6 +13,11 @@
 //! predicts. Strains are measured from
 //! `plate_strain`'s edge nodes relative to the relaxed unloaded plate (the `reference` point of
 //! the same Γ and size), stresses are nominal (per unloaded edge length).
+//!
+//! `fig2_bulk.csv`: the free edges add a share ∝ 1/√A to every ratio (much more to the energy
+//! secant, since the boundary cells' energy changes at first order in ε), so each ratio's
+//! relative deviation from a law, at the same Γ, mode and target strain, is extrapolated over
+//! the plate sizes to 1/√A = 0 ([`super::edge_extrapolation`]): the bulk deviation.
 
 use epivm_core::error::EpivmError;
 use epivm_plugins::theory::nonlinear::{biaxial, exact_poisson_ratio, uniaxial};
@@ -20,6 +25,7 @@ use epivm_plugins::theory::stretching::{
     bulk_modulus_cubic, poisson_ratio_cubic, young_modulus, young_modulus_cubic,
 };
 
+use super::edge_extrapolation::{extrapolate, EdgeFit};
 use super::{fit_line, param, percent, plate_energy, plate_scene, point, value, Cell, Csv};
 use super::{Options, Plate, GAMMAS};
 use crate::sweep::PointResult;
@@ -34,6 +40,8 @@ pub(super) struct Row {
     pub(super) strain: (f64, f64),
     pub(super) modulus: f64,
     pub(super) energy_secant: f64,
+    /// Mid-plane area of the relaxed unloaded plate.
+    pub(super) area: f64,
     pub(super) result: PointResult,
 }
 
@@ -69,10 +77,10 @@ impl Row {
 
 fn setup(quick: bool) -> (Vec<(u32, u32)>, Vec<f64>) {
     if quick {
-        (vec![(8, 8)], vec![0.01, 0.1])
+        (vec![(6, 6), (8, 8)], vec![0.01, 0.1])
     } else {
         let strains = vec![0.01, 0.025, 0.05, 0.075, 0.1, 0.125, 0.15];
-        (vec![(10, 10), (16, 18)], strains)
+        (vec![(10, 10), (16, 18), (24, 28)], strains)
     }
 }
 
@@ -118,6 +126,9 @@ pub fn reproduce(options: &Options) -> Result<(), EpivmError> {
     let rows = measure(&results, &plates(&sizes));
     write_csv(&rows, &options.out.join("fig2.csv"))?;
     print_table(&rows);
+    let bulk = bulk_rows(&rows);
+    write_bulk_csv(&bulk, &options.out.join("fig2_bulk.csv"))?;
+    print_bulk(&bulk);
     super::panels::fig2(&rows, &sizes, &options.out.join("fig2.png"))
 }
 
@@ -169,6 +180,7 @@ fn measure(results: &[PointResult], plates: &[Plate]) -> Vec<Row> {
                 strain,
                 modulus,
                 energy_secant,
+                area,
                 result: r.clone(),
             });
         }
@@ -314,5 +326,132 @@ fn print_table(rows: &[Row]) {
             );
         }
         println!("{line}");
+    }
+}
+
+/// Relative deviations (measured/law − 1) of one row: the stress secant against the exact
+/// stress secant and the paper's cubic (energy-secant) Y_nl or B_nl, the energy secant against
+/// that cubic and the exact energy secant.
+fn deviations(row: &Row) -> [f64; 4] {
+    let [_, cubic, exact, exact_energy] = row.theory();
+    [
+        row.modulus / exact - 1.0,
+        row.modulus / cubic - 1.0,
+        row.energy_secant / cubic - 1.0,
+        row.energy_secant / exact_energy - 1.0,
+    ]
+}
+
+/// The bulk deviations of one (Γ, mode, target strain) over the plate sizes.
+pub(super) struct BulkRow {
+    pub(super) gamma: f64,
+    pub(super) uniaxial: bool,
+    pub(super) target: f64,
+    pub(super) fits: [Option<EdgeFit>; 4],
+}
+
+fn bulk_rows(rows: &[Row]) -> Vec<BulkRow> {
+    let mut keys: Vec<(f64, bool, f64)> = Vec::new();
+    for r in rows {
+        let key = (r.plate.gamma, r.uniaxial, r.target);
+        if !keys.contains(&key) {
+            keys.push(key);
+        }
+    }
+    keys.into_iter()
+        .map(|(gamma, uniaxial, target)| {
+            let group: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.plate.gamma == gamma && r.uniaxial == uniaxial && r.target == target)
+                .collect();
+            let fits = std::array::from_fn(|k| {
+                let points: Vec<(f64, f64)> =
+                    group.iter().map(|r| (r.area, deviations(r)[k])).collect();
+                extrapolate(&points)
+            });
+            BulkRow {
+                gamma,
+                uniaxial,
+                target,
+                fits,
+            }
+        })
+        .filter(|b| b.fits.iter().any(Option::is_some))
+        .collect()
+}
+
+fn write_bulk_csv(rows: &[BulkRow], path: &std::path::Path) -> Result<(), EpivmError> {
+    let mut csv = Csv::new(&[
+        "gamma",
+        "mode",
+        "target_strain",
+        "sizes",
+        "bulk_stress_secant_vs_exact",
+        "max_residual_stress_secant_vs_exact",
+        "bulk_stress_secant_vs_paper_cubic",
+        "max_residual_stress_secant_vs_paper_cubic",
+        "bulk_energy_secant_vs_paper_cubic",
+        "max_residual_energy_secant_vs_paper_cubic",
+        "bulk_energy_secant_vs_exact",
+        "max_residual_energy_secant_vs_exact",
+    ]);
+    for b in rows {
+        let sizes = b.fits.iter().flatten().map(|f| f.sizes).max().unwrap_or(0);
+        let mut row = vec![
+            Cell::Num(b.gamma),
+            Cell::Text(
+                if b.uniaxial {
+                    "uniaxial (Y)"
+                } else {
+                    "isotropic (B)"
+                }
+                .into(),
+            ),
+            Cell::Num(b.target),
+            Cell::Num(sizes as f64),
+        ];
+        for fit in &b.fits {
+            row.push(Cell::Num(fit.map_or(f64::NAN, |f| f.bulk)));
+            row.push(Cell::Num(fit.map_or(f64::NAN, |f| f.max_residual)));
+        }
+        csv.push(row);
+    }
+    csv.write(path)
+}
+
+fn print_bulk(rows: &[BulkRow]) {
+    println!(
+        "\nbulk deviations (each ratio's measured/law − 1, extrapolated in 1/√A to an infinite plate; \
+         largest residual of the line in brackets):"
+    );
+    println!(
+        "{:>5} {:>4} {:>6} {:>5} {:>24} {:>24} {:>24} {:>24}",
+        "Γ",
+        "mode",
+        "ε",
+        "sizes",
+        "σ-secant vs exact",
+        "σ-secant vs paper cubic",
+        "E-secant vs paper cubic",
+        "E-secant vs exact"
+    );
+    for b in rows {
+        let cell = |f: &Option<EdgeFit>| {
+            f.map_or("-".to_owned(), |f| {
+                format!("{:+.2} % [{:.2} %]", 100.0 * f.bulk, 100.0 * f.max_residual)
+            })
+        };
+        let sizes = b.fits.iter().flatten().map(|f| f.sizes).max().unwrap_or(0);
+        println!(
+            "{:>5.1} {:>4} {:>6.3} {:>5} {:>24} {:>24} {:>24} {:>24}",
+            b.gamma,
+            if b.uniaxial { "Y" } else { "B" },
+            b.target,
+            sizes,
+            cell(&b.fits[0]),
+            cell(&b.fits[1]),
+            cell(&b.fits[2]),
+            cell(&b.fits[3])
+        );
     }
 }

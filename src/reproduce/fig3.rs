@@ -10,8 +10,9 @@
 //!   *same* k_c makes measured − theory independent of k_c. `kappa_g_with_measured_kappa`
 //!   subtracts the cylinder's measured κ at the same c instead.
 //!
-//! The free edges lower both moduli by a line term ∝ perimeter/area, so the table also
-//! extrapolates the smallest-c values linearly in 1/√A to A → ∞ (plates from (16, 18) up).
+//! The free edges add a share ∝ perimeter/area ∝ 1/√A to both moduli (to κ_G far more than to
+//! κ), so `fig3_bulk.csv` extrapolates each Γ's smallest-c κ and κ_G over all plate sizes to
+//! 1/√A = 0 ([`super::edge_extrapolation`]): the bulk moduli the closed forms describe.
 //!
 //! E_FEM is the stretching energy of the sphere's deflection on the Lx × Ly rectangle
 //! (supplement V; Lx = √3 nx s, Ly = 3/2 ny s with N ζ s² = A), μ = G/2, λ = G, Richardson-
@@ -25,6 +26,7 @@ use epivm_plugins::theory::fem::{richardson, sphere_stretching_energy};
 use epivm_plugins::theory::reference::h_min;
 use epivm_plugins::theory::{DEFAULT_K_C, ZETA};
 
+use super::edge_extrapolation::{extrapolate, EdgeFit};
 use super::{fit_line, param, percent, plate_energy, plate_scene, point, value, Cell, Csv};
 use super::{Options, Plate, GAMMAS};
 use crate::sweep::PointResult;
@@ -113,6 +115,9 @@ pub fn reproduce(options: &Options) -> Result<(), EpivmError> {
     let k_c = fit_k_c(&rows, &sizes);
     write_csv(&rows, k_c, &options.out.join("fig3.csv"))?;
     print_table(&rows, k_c, &sizes);
+    let bulk = bulk_moduli(&rows, k_c, &sizes);
+    write_bulk_csv(&bulk, &options.out.join("fig3_bulk.csv"))?;
+    print_bulk(&bulk);
     super::panels::fig3(
         &rows,
         k_c,
@@ -319,36 +324,114 @@ fn print_table(rows: &[Row], k_c: f64, sizes: &[(u32, u32)]) {
             );
         }
     }
-    // The free edges' share falls as 1/√A: extrapolate the smallest-c values to A → ∞ (over
-    // all but the smallest plate when there are three or more).
-    let skip = usize::from(sizes.len() >= 3);
+}
+
+/// A bulk modulus at one Γ: the smallest-c values of every plate size extrapolated in 1/√A.
+pub(super) struct BulkModulus {
+    pub(super) gamma: f64,
+    /// κ_G (sphere) or κ (cylinder).
+    pub(super) sphere: bool,
+    pub(super) c: f64,
+    pub(super) theory: f64,
+    pub(super) fit: Option<EdgeFit>,
+}
+
+fn bulk_moduli(rows: &[Row], k_c: f64, sizes: &[(u32, u32)]) -> Vec<BulkModulus> {
+    let mut out = Vec::new();
     for &gamma in &GAMMAS {
         let g = 2.0 * gamma;
-        let (kt, kgt) = (bending_rigidity(g, k_c), saddle_splay_modulus(g, k_c));
-        let fit = |sphere: bool| {
-            let points: Vec<(f64, f64)> = sizes[skip..]
+        for sphere in [false, true] {
+            let smallest: Vec<&Row> = sizes
                 .iter()
-                .map(|&(nx, ny)| Plate { nx, ny, gamma })
-                .filter_map(|p| {
-                    let mine = rows.iter().filter(|r| r.plate == p && r.sphere == sphere);
-                    let r = mine.min_by(|a, b| a.c.total_cmp(&b.c))?;
-                    let y = if sphere {
-                        kappa_g(r, k_c)
-                    } else {
-                        r.coefficient
-                    };
-                    Some((1.0 / r.area.sqrt(), y))
+                .filter_map(|&(nx, ny)| {
+                    let plate = Plate { nx, ny, gamma };
+                    let mine = rows
+                        .iter()
+                        .filter(|r| r.plate == plate && r.sphere == sphere);
+                    mine.min_by(|a, b| a.c.total_cmp(&b.c))
                 })
                 .collect();
-            fit_line(&points).0
+            let modulus = |r: &Row| {
+                if sphere {
+                    kappa_g(r, k_c)
+                } else {
+                    r.coefficient
+                }
+            };
+            let points: Vec<(f64, f64)> = smallest.iter().map(|r| (r.area, modulus(r))).collect();
+            let theory = if sphere {
+                saddle_splay_modulus(g, k_c)
+            } else {
+                bending_rigidity(g, k_c)
+            };
+            let c = smallest.iter().map(|r| r.c).fold(f64::NAN, f64::max);
+            out.push(BulkModulus {
+                gamma,
+                sphere,
+                c,
+                theory,
+                fit: extrapolate(&points),
+            });
+        }
+    }
+    out
+}
+
+fn write_bulk_csv(rows: &[BulkModulus], path: &std::path::Path) -> Result<(), EpivmError> {
+    let mut csv = Csv::new(&[
+        "gamma",
+        "modulus",
+        "c",
+        "sizes",
+        "bulk",
+        "edge_slope",
+        "max_residual",
+        "theory",
+        "relative_error",
+        "absolute_error",
+    ]);
+    for b in rows {
+        let fit = |f: fn(&EdgeFit) -> f64| Cell::Num(b.fit.as_ref().map_or(f64::NAN, f));
+        let bulk = b.fit.map_or(f64::NAN, |f| f.bulk);
+        csv.push(vec![
+            Cell::Num(b.gamma),
+            Cell::Text(if b.sphere { "kappa_G" } else { "kappa" }.into()),
+            Cell::Num(b.c),
+            fit(|f| f.sizes as f64),
+            Cell::Num(bulk),
+            fit(|f| f.slope),
+            fit(|f| f.max_residual),
+            Cell::Num(b.theory),
+            Cell::Num(bulk / b.theory - 1.0),
+            Cell::Num(bulk - b.theory),
+        ]);
+    }
+    csv.write(path)
+}
+
+fn print_bulk(rows: &[BulkModulus]) {
+    println!("\nbulk moduli (smallest-c values extrapolated in 1/√A over the plate sizes):");
+    for b in rows {
+        let name = if b.sphere { "κG" } else { "κ " };
+        let Some(f) = b.fit else {
+            println!(
+                "Γ = {:.1} {name}: one plate size, no extrapolation",
+                b.gamma
+            );
+            continue;
         };
-        let (k, kg) = (fit(false), fit(true));
         println!(
-            "Γ = {gamma:.1} c_min values extrapolated to A → ∞ (line in 1/√A): κ = {k:.4} vs {kt:.4} ({:+.2} %), \
-             κG = {kg:.4} vs {kgt:.4} (Δ {:+.4}, {:+.1} %)",
-            percent(k, kt),
-            kg - kgt,
-            percent(kg, kgt)
+            "Γ = {:.1} {name} at c = {}: {:.4} vs {:.4} ({:+.2} %, Δ {:+.4}); edge slope {:+.3}, \
+             largest residual {:.1e} over {} sizes",
+            b.gamma,
+            b.c,
+            f.bulk,
+            b.theory,
+            percent(f.bulk, b.theory),
+            f.bulk - b.theory,
+            f.slope,
+            f.max_residual,
+            f.sizes
         );
     }
 }

@@ -18,7 +18,7 @@ pub fn reproduce(options: &Options) -> Result<(), EpivmError> {
     let sweep = buckling::run(options)?;
     write_csv(&sweep, &options.out.join("fig4.csv"))?;
     print_table(&sweep);
-    thresholds(&sweep, &options.out.join("fig4_threshold.csv"))?;
+    super::fig4_threshold::thresholds(&sweep, &options.out)?;
     plot(&sweep, &options.out.join("fig4.png"))
 }
 
@@ -74,71 +74,6 @@ fn write_csv(sweep: &Sweep, path: &Path) -> Result<(), EpivmError> {
             num(r.get("support_residual")),
             num(r.get("wall_seconds")),
         ]);
-    }
-    csv.write(path)
-}
-
-/// The onset seen in the sweep: A² is linear in σ just above the pitchfork, so a line through
-/// the two lowest buckled points (A > 0.05) meets A = 0 at the onset.
-fn sweep_onset(sweep: &Sweep, plate: super::Plate) -> f64 {
-    let mut buckled: Vec<(f64, f64)> = sweep
-        .rows
-        .iter()
-        .filter(|r| r.plate == plate && r.amplitude > 0.05)
-        .map(|r| (r.sigma, r.amplitude * r.amplitude))
-        .collect();
-    buckled.sort_by(|a, b| a.0.total_cmp(&b.0));
-    buckled.truncate(2);
-    let (a, b) = super::fit_line(&buckled);
-    if buckled.len() < 2 || b <= 0.0 {
-        return f64::NAN;
-    }
-    -a / b
-}
-
-/// σ_crit three ways: Timoshenko, the zero of the flat plate's lowest Hessian eigenvalue, and
-/// the sweep's onset; written as fig4_threshold.csv (one row per flat-plate spectrum).
-fn thresholds(sweep: &Sweep, path: &Path) -> Result<(), EpivmError> {
-    let mut csv = Csv::new(&[
-        "gamma",
-        "sigma_xx",
-        "lowest_eigenvalue",
-        "second_eigenvalue",
-        "eigenvalues_converged",
-        "sigma_zero_hessian",
-        "sigma_onset_sweep",
-        "sigma_crit_timoshenko",
-    ]);
-    println!("σ_crit: Timoshenko vs the zero crossing of the flat plate's lowest Hessian eigenvalue vs the sweep's onset");
-    println!(
-        "{:>4} {:>10} {:>10} {:>8} {:>10} {:>8}",
-        "Γ", "Timoshenko", "Hessian", "Δ", "sweep", "Δ"
-    );
-    for plate in buckling::plates(&sweep.setup) {
-        let sc = sigma_crit(plate);
-        let zero = buckling::hessian_zero_crossing(&sweep.spectra, plate);
-        let onset = sweep_onset(sweep, plate);
-        println!(
-            "{:>4.1} {:>10.5} {:>10.5} {:>+7.1}% {:>10.5} {:>+7.1}%",
-            plate.gamma,
-            sc,
-            zero,
-            super::percent(zero, sc),
-            onset,
-            super::percent(onset, sc)
-        );
-        for s in sweep.spectra.iter().filter(|s| s.plate == plate) {
-            csv.push(vec![
-                Cell::Num(plate.gamma),
-                Cell::Num(s.sigma),
-                Cell::Num(s.lowest[0]),
-                Cell::Num(s.lowest[1]),
-                Cell::Num(f64::from(u8::from(s.converged))),
-                Cell::Num(zero),
-                Cell::Num(onset),
-                Cell::Num(sc),
-            ]);
-        }
     }
     csv.write(path)
 }

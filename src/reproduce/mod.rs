@@ -16,12 +16,16 @@ use crate::sweep::{run_sweep, PointResult, SweepPoint};
 
 /// The compressed-plate sweep shared by Fig. 4 and Table S1.
 pub mod buckling;
+/// The bulk value of a plate measurement: a line in 1/√A over plate sizes.
+pub mod edge_extrapolation;
 /// Figure 2: bulk and Young's moduli and the Poisson ratio of stretched plates.
 pub mod fig2;
 /// Figure 3: bending rigidity and saddle-splay modulus of bent plates.
 pub mod fig3;
 /// Figure 4: buckling of a compressed, simply supported plate.
 pub mod fig4;
+/// Fig. 4's thresholds: the Hessian's zero crossing against Timoshenko, over plate sizes.
+pub mod fig4_threshold;
 /// Figure 5: icosahedral faceting of shells, defect patterning and membrane collapse.
 pub mod fig5;
 /// Fig. 5(c): collapse events and the smallest apical/basal area fractions of a point.
