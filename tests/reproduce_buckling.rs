@@ -50,9 +50,10 @@ fn quick_buckling_is_a_pitchfork_and_table_s1_reuses_its_sweep() {
     }
     // σ_crit from stability, not sweeps: the flat plate's lowest Hessian eigenvalue changes sign
     // where the sweep's plates start to buckle (A² → 0): within 10% (measured: 0.1–0.5%).
-    // Against Timoshenko the 3D VM plate is stiffer, the more so the thicker it is relative to
-    // its width (measured on this (12, 13) plate: +20% at Γ = 1, +37% at Γ = 1.3; on the
-    // (27, 31) plate of the full run +4%, +12%, +21% for Γ = 0.7, 1.0, 1.3): 45% bounds it.
+    // Against Timoshenko a finite 3D VM plate is stiffer, the more so the smaller and thicker it
+    // is (this (12, 13) plate: +6%, +20%, +36% for Γ = 0.7, 1.0, 1.3; the full run's (40, 46)
+    // +3%, +9%, +15%; extrapolated to an infinite plate −0.4%, −0.2%, +0.6%, docs/reproduce/):
+    // 45% bounds it here.
     let spectra = read_csv(&dir.path().join("fig4_threshold.csv"));
     assert_eq!(spectra.len(), 3 * 2, "3 Γ × 2 flat-plate loads");
     for row in &spectra {
