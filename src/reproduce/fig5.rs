@@ -22,7 +22,7 @@ use epivm_plugins::elastic_shell::reference_scene;
 use epivm_plugins::theory::shells::ICOSAHEDRAL_FVK_THRESHOLD;
 
 use super::fig5_collapse::{describe, events, smallest_area_fractions};
-use super::fig5_fit::{bootstrap_sd, fit_k, rms_log_residual, LogCurve};
+use super::fig5_kico::{fit, in_fit, KIco};
 use super::{param, value, Cell, Csv, Options, GAMMAS};
 use crate::sweep::{PointResult, SweepPoint};
 
@@ -213,106 +213,6 @@ impl Row {
     }
     pub(super) fn fvk(&self) -> f64 {
         self.get("fvk_number")
-    }
-}
-
-/// Smallest shells left out of the fit (the paper's finite-size deviation): T below this.
-pub const FIT_MIN_T: u32 = 25;
-/// Asphericities below this are the round shells' lattice floor, not faceting: left out.
-pub const FIT_MIN_ALPHA: f64 = 1e-4;
-
-/// Fit rule: a converged faceting point with T ≥ [`FIT_MIN_T`] and α ≥ [`FIT_MIN_ALPHA`].
-pub(super) fn in_fit(row: &Row) -> bool {
-    row.shell.set == Set::Faceting
-        && row.shell.t() >= FIT_MIN_T
-        && row.alpha() >= FIT_MIN_ALPHA
-        && row.get("converged") == 1.0
-}
-
-/// The fitted k_ico and its spread.
-pub(super) struct KIco {
-    /// Fitted to all Γ at once against the largest reference size (NaN without a reference).
-    pub(super) value: f64,
-    pub(super) bootstrap_sd: f64,
-    pub(super) rms: f64,
-    pub(super) points: usize,
-    pub(super) per_gamma: Vec<(f64, f64)>,
-    /// Fitted against each reference size: (h, k, k_ico).
-    pub(super) per_reference: Vec<(u32, u32, f64)>,
-}
-
-fn reference_curve(rows: &[Row], h: u32, k: u32) -> Option<LogCurve> {
-    let points: Vec<(f64, f64)> = rows
-        .iter()
-        .filter(|r| r.shell.set == Set::Reference && (r.shell.h, r.shell.k) == (h, k))
-        .filter(|r| r.get("converged") == 1.0)
-        .map(|r| (r.fvk(), r.alpha()))
-        .collect();
-    LogCurve::new(&points)
-}
-
-/// Reference sizes, smallest first.
-pub(super) fn reference_sizes(rows: &[Row]) -> Vec<(u32, u32)> {
-    let mut sizes: Vec<(u32, u32)> = rows
-        .iter()
-        .filter(|r| r.shell.set == Set::Reference)
-        .map(|r| (r.shell.h, r.shell.k))
-        .collect();
-    sizes.sort_by_key(|&(h, k)| h * h + h * k + k * k);
-    sizes.dedup();
-    sizes
-}
-
-fn fit(rows: &[Row]) -> KIco {
-    let sizes = reference_sizes(rows);
-    let data: Vec<(f64, f64, f64)> = rows
-        .iter()
-        .filter(|r| in_fit(r))
-        .map(|r| (r.shell.gamma, r.fvk(), r.alpha()))
-        .collect();
-    let pairs: Vec<(f64, f64)> = data.iter().map(|d| (d.1, d.2)).collect();
-    let nan = KIco {
-        value: f64::NAN,
-        bootstrap_sd: f64::NAN,
-        rms: f64::NAN,
-        points: pairs.len(),
-        per_gamma: Vec::new(),
-        per_reference: Vec::new(),
-    };
-    let Some(curve) = sizes.last().and_then(|&(h, k)| reference_curve(rows, h, k)) else {
-        return nan;
-    };
-    let Some(value) = fit_k(&curve, &pairs) else {
-        return nan;
-    };
-    let mut gammas: Vec<f64> = data.iter().map(|d| d.0).collect();
-    gammas.sort_by(f64::total_cmp);
-    gammas.dedup();
-    let per_gamma = gammas
-        .iter()
-        .map(|&g| {
-            let mine: Vec<(f64, f64)> = data
-                .iter()
-                .filter(|d| d.0 == g)
-                .map(|d| (d.1, d.2))
-                .collect();
-            (g, fit_k(&curve, &mine).unwrap_or(f64::NAN))
-        })
-        .collect();
-    let per_reference = sizes
-        .iter()
-        .map(|&(h, k)| {
-            let c = reference_curve(rows, h, k);
-            (h, k, c.and_then(|c| fit_k(&c, &pairs)).unwrap_or(f64::NAN))
-        })
-        .collect();
-    KIco {
-        value,
-        bootstrap_sd: bootstrap_sd(&curve, &pairs, 400),
-        rms: rms_log_residual(&curve, &pairs, value),
-        points: pairs.len(),
-        per_gamma,
-        per_reference,
     }
 }
 

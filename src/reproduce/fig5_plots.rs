@@ -8,7 +8,8 @@ use epivm_core::error::EpivmError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::fig5::{reference_sizes, KIco, Row, Set, THRESHOLD};
+use super::fig5::{Row, Set, THRESHOLD};
+use super::fig5_kico::{reference_sizes, KIco};
 use super::plots::gamma_colour;
 use crate::plot::{ensure_font, tick};
 

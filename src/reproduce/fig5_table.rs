@@ -1,7 +1,8 @@
 //! The printed report of Fig. 5: faceting table per Γ, reference curve, k_ico, patterning and
 //! collapse.
 
-use super::fig5::{in_fit, reference_sizes, KIco, Row, Set, FIT_MIN_ALPHA, FIT_MIN_T, THRESHOLD};
+use super::fig5::{Row, Set, THRESHOLD};
+use super::fig5_kico::{in_fit, reference_sizes, KIco, FIT_MIN_ALPHA, FIT_MIN_T};
 
 use super::fig5_collapse::{describe, events, smallest_area_fractions};
 
@@ -85,6 +86,19 @@ pub(super) fn print(rows: &[Row], k_ico: &KIco) {
     }
     for (h, k, v) in &k_ico.per_reference {
         println!("  against the ({h},{k}) reference: k_ico = {v:.3}");
+    }
+    for cut in &k_ico.per_size_cut {
+        let each: Vec<String> = cut
+            .per_gamma
+            .iter()
+            .map(|(g, k)| format!("Γ = {g:.1}: {k:.3}"))
+            .collect();
+        println!(
+            "  only T ≥ {}: k_ico = {:.3}; {}",
+            cut.min_t,
+            cut.all,
+            each.join(", ")
+        );
     }
     println!(
         "  threshold k_ico γ_VM = {THRESHOLD} ↔ γ_VM = {:.0}",

@@ -32,6 +32,8 @@ pub mod fig5;
 pub mod fig5_collapse;
 /// Fig. 5(a): the k_ico fit of the VM asphericities onto the reference curve.
 pub mod fig5_fit;
+/// Fig. 5(a): which rows enter the k_ico fit, and the fits.
+pub mod fig5_kico;
 /// fig5.png: the faceting and the patterning panels.
 pub mod fig5_plots;
 /// The printed report of Fig. 5.
