@@ -84,3 +84,76 @@ fn the_lowest_eigenvalue_of_a_compressed_flat_plate_crosses_zero_at_the_timoshen
             > 0
     );
 }
+
+/// Regression, "spurious zero modes on closed shells": the Lanczos recurrence of
+/// `epivm_core::lanczos` removed the deflated rigid motions before the basis, so a basis vector
+/// could carry them back in; being exact zero modes they grew step by step and returned as
+/// 1e-11 "eigenvalues" (4 to 10 of them on shells of 42 to 252 cells). The dense spectrum of
+/// the same operator has no zero beyond one per volume row and the 6 rigid motions.
+#[test]
+fn closed_shell_spectrum_has_no_spurious_zero_modes_once_rigid_motions_are_deflated() {
+    use epivm_core::hessian::TangentHessian;
+    use epivm_core::lanczos::LanczosOptions;
+    use epivm_core::prelude::*;
+    use epivm_core::scene::Scene;
+    use epivm_core::simulation::Simulation;
+    use epivm_core::stability::lowest_modes;
+    use nalgebra::{DMatrix, SymmetricEigen};
+
+    let text = r#"Scene(name: "shell_2_0", seed: 1,
+        generator: (name: "caspar_klug", params: (h: 2, k: 0, gamma_apical: 1.0, gamma_basal: 1.0)),
+        forces: [(name: "surface_tension")], constraints: [(name: "volume_constraint")],
+        solver: (name: "lbfgs", stop: (max_force: 1e-10, max_steps: 20000)))"#;
+    let mut simulation = Simulation::build(Scene::from_ron(text, "t").unwrap()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let outcome = simulation.run(dir.path(), |_| {}).unwrap();
+    assert!(outcome.diagnosis.is_none());
+    let x = simulation.state.positions.clone();
+    let system = &mut simulation.system;
+    let cells = system.index.cell_count();
+
+    // Dense P∇²L P: one product per coordinate (480 here), symmetrised.
+    let mut hessian = TangentHessian::at(system, &x).unwrap();
+    let n = 3 * x.len();
+    let mut dense = DMatrix::<f64>::zeros(n, n);
+    for j in 0..n {
+        let mut unit = vec![Vector3::zeros(); x.len()];
+        unit[j / 3][j % 3] = 1.0;
+        let column = hessian.apply(system, &unit);
+        for i in 0..n {
+            dense[(i, j)] = column[i / 3][i % 3];
+        }
+    }
+    let dense = (&dense + dense.transpose()) * 0.5;
+    let mut exact: Vec<f64> = SymmetricEigen::new(dense)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
+    exact.sort_by(f64::total_cmp);
+    let scale = exact.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    // Finite-difference products are good to ≈ 1e-10 of the scale: 1e-7 separates the zeros.
+    let zeros = exact.iter().filter(|v| v.abs() < 1e-7 * scale).count();
+    assert_eq!(
+        zeros,
+        cells + 6,
+        "one zero per volume row and the 6 rigid motions"
+    );
+    let first = exact[zeros];
+    assert!(first > 1e-3 * scale, "{first}");
+
+    let options = LanczosOptions {
+        count: 8,
+        tolerance: 1e-10,
+        ..Default::default()
+    };
+    let modes = lowest_modes(system, &x, &options).unwrap();
+    assert_eq!(modes.rigid_modes, 6);
+    assert!(modes.max_projected_gradient < 1e-9, "not an equilibrium");
+    let found = &modes.eigenpairs.values;
+    assert!(
+        (found[0] - first).abs() < 1e-7 * scale,
+        "{found:?} vs {first}"
+    );
+    assert!(found.iter().all(|v| *v > first - 1e-7 * scale), "{found:?}");
+}

@@ -109,8 +109,14 @@ pub fn lowest_eigenpairs(
         basis.push(q);
         alpha.push(a);
         let before = dot(&w, &w).sqrt();
-        orthogonalise(&mut w, deflate);
+        // Against the basis first, then back into the space and out of the deflated fields:
+        // the excluded directions are exact zero modes, so any part of them left in a basis
+        // vector grows from step to step (the Lanczos recurrence converges towards them) and
+        // comes back as spurious zero Ritz values. The other order (deflate, then basis) let
+        // the basis carry them back in.
         orthogonalise(&mut w, &basis);
+        restrict(&mut w);
+        orthogonalise(&mut w, deflate);
         let b = normalize(&mut w);
         let m = basis.len();
         // An invariant subspace (w vanished up to round-off) makes the Ritz values exact; going
