@@ -53,6 +53,11 @@ fn quick_fig5_facets_patterns_collapses_and_resumes() {
     assert!(num(large, "converged") == 1.0 && num(large, "max_volume_error") < 1e-10);
     assert!(rows.iter().any(|r| r["model"] == "reference"));
 
+    // Stability: the relaxed (3, 0) shell is a minimum, its lowest deformation eigenvalue
+    // (measured 0.060) far above the products' finite-difference noise (≈ 1e-9 here).
+    let stable = find(&rows, "stability", size(3.0));
+    assert!(num(stable, "lowest_eigenvalue") > 1e-2, "{stable:?}");
+
     // (d) ΔΓ > 0 (apical = inner side contracts) moves the defects out to corners; on that side
     // α grows with ΔΓ. ΔΓ < 0 pushes them in instead.
     let dg = |d: f64| move |r: &CsvRow| (num(r, "delta_gamma") - d).abs() < 1e-9;

@@ -10,7 +10,10 @@
 //!   against its own relaxed γ = Y⟨R⟩²/κ;
 //! * `patterning` (d): (5, 0) at Γ = 1.1 with ΔΓ = Γa − Γb on the defects and their nearest
 //!   neighbours (`defect_patterning`, ring_depth 1);
-//! * `collapse` (c): large Γ and size, VTK frames written (first and last), events recorded.
+//! * `collapse` (c): large Γ and size, VTK frames written (first and last), events recorded;
+//! * `stability`: (h, 0) shells of each Γ relaxed to 1e-9, then the lowest eigenvalue of the
+//!   constrained Hessian with the rigid motions deflated (the threshold from stability, not
+//!   sweeps: a shell that lost its stability would show λ1 < 0; see [`super::fig5_stability`]).
 //!
 //! k_ico (see [`super::fig5_fit`]) lays the VM points onto the reference curve of the largest
 //! reference size, fitted over the points of the rule [`in_fit`].
@@ -33,6 +36,7 @@ pub(super) enum Set {
     Reference,
     Patterning,
     Collapse,
+    Stability,
 }
 
 impl Set {
@@ -42,6 +46,7 @@ impl Set {
             Set::Reference => "reference",
             Set::Patterning => "patterning",
             Set::Collapse => "collapse",
+            Set::Stability => "stability",
         }
     }
 }
@@ -107,6 +112,12 @@ fn vm_scene(s: &Shell) -> String {
     } else {
         ("", 20000)
     };
+    // The Hessian's spectrum means stability only at an equilibrium: relax further first.
+    let (max_force, stability) = if s.set == Set::Stability {
+        (1e-9, "\n    stability: Some((modes: 1, tolerance: 1e-9)),")
+    } else {
+        (1e-7, "")
+    };
     format!(
         r#"Scene(
     name: "fig5_{h}_{k}",
@@ -115,8 +126,8 @@ fn vm_scene(s: &Shell) -> String {
     forces: [(name: "surface_tension")],
     constraints: [(name: "volume_constraint")],
     modifiers: [{patterning}(name: "shell_observables"), (name: "collapse_detector")],
-    solver: (name: "lbfgs", stop: (max_force: 1e-7, max_steps: {max_steps})),
-    writers: [{writers}],
+    solver: (name: "lbfgs", stop: (max_force: {max_force:e}, max_steps: {max_steps})),
+    writers: [{writers}],{stability}
 )"#
     )
 }
@@ -128,6 +139,7 @@ struct Plan {
     chiral: Vec<(u32, u32)>,
     deltas: Vec<f64>,
     collapse: Vec<(f64, u32)>,
+    stability_sizes: Vec<u32>,
     ref_sizes: Vec<(u32, u32)>,
     ref_gammas: Vec<f64>,
 }
@@ -140,6 +152,7 @@ fn plan(quick: bool) -> Plan {
             chiral: vec![(2, 1)],
             deltas: vec![-0.3, 0.0, 0.3],
             collapse: vec![(3.0, 4)],
+            stability_sizes: vec![3],
             ref_sizes: vec![(4, 0)],
             ref_gammas: vec![30.0, 300.0, 3000.0],
         };
@@ -152,6 +165,7 @@ fn plan(quick: bool) -> Plan {
         // not perform) and lbfgs stalls at max force ~1 after 20 000 steps: stay within 0.3.
         deltas: (-4..=4).map(|i| f64::from(75 * i) / 1000.0).collect(),
         collapse: vec![(2.0, 12), (3.0, 12)],
+        stability_sizes: vec![3, 5, 8, 12],
         ref_sizes: vec![(8, 0), (16, 0)],
         ref_gammas: (0..=12)
             .map(|i| 10f64.powf(1.0 + 0.25 * f64::from(i)))
@@ -167,6 +181,7 @@ fn shells(quick: bool) -> Vec<Shell> {
         chiral,
         deltas,
         collapse,
+        stability_sizes,
         ref_sizes,
         ref_gammas,
     } = plan(quick);
@@ -195,6 +210,13 @@ fn shells(quick: bool) -> Vec<Shell> {
             .iter()
             .map(|&(g, h)| shell(Set::Collapse, g, h, 0, 0.0)),
     );
+    for &g in &gammas {
+        out.extend(
+            stability_sizes
+                .iter()
+                .map(|&h| shell(Set::Stability, g, h, 0, 0.0)),
+        );
+    }
     out
 }
 
@@ -232,6 +254,7 @@ pub fn reproduce(options: &Options) -> Result<(), EpivmError> {
     let k_ico = fit(&rows);
     write_csv(&rows, &k_ico, &options.out)?;
     super::fig5_table::print(&rows, &k_ico);
+    super::fig5_stability::print(&rows);
     super::fig5_plots::write(&rows, &k_ico, &options.out.join("fig5.png"))
 }
 
@@ -254,6 +277,7 @@ fn write_csv(rows: &[Row], k_ico: &KIco, out: &Path) -> Result<(), EpivmError> {
         "events",
         "min_apical_area_fraction",
         "min_basal_area_fraction",
+        "lowest_eigenvalue",
         "converged",
         "steps",
         "max_force",
@@ -292,6 +316,7 @@ fn write_csv(rows: &[Row], k_ico: &KIco, out: &Path) -> Result<(), EpivmError> {
             Cell::Text(describe(&events(row.result.summary.as_ref()))),
             num(apical),
             num(basal),
+            num(super::fig5_stability::lowest_eigenvalue(row)),
             get("converged"),
             get("steps"),
             get("max_force"),

@@ -36,6 +36,8 @@ pub mod fig5_fit;
 pub mod fig5_kico;
 /// fig5.png: the faceting and the patterning panels.
 pub mod fig5_plots;
+/// The shells' lowest Hessian eigenvalue across sizes.
+pub mod fig5_stability;
 /// The printed report of Fig. 5.
 pub mod fig5_table;
 /// The panels of Figs. 2 and 3 from the measured rows and the theory.
