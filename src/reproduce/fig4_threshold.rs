@@ -7,7 +7,8 @@
 //! plates of [`super::buckling::Setup::threshold_sizes`] the relative excess σ_zero/σ_T − 1 is
 //! extrapolated to an infinite plate ([`super::edge_extrapolation`]): quadratically in 1/√A
 //! through every size (an edge share ∝ 1/√A and a thickness correction ∝ (h/L)² ∝ 1/A), and as
-//! a line through the three largest, the spread of the two being the extrapolation's uncertainty.
+//! a line through the three largest, the spread of the two being the extrapolation's uncertainty;
+//! plotted in fig4_threshold.png.
 
 use std::path::Path;
 
@@ -16,7 +17,9 @@ use epivm_plugins::theory::reference::h_min;
 
 use super::buckling::{self, sigma_crit, Sweep};
 use super::edge_extrapolation::{extrapolate, extrapolate_quadratic, EdgeFit};
+use super::plots::{gamma_colour, write_figure, Curve, Key, Line, Marks, Panel};
 use super::{fit_line, percent, Cell, Csv, Plate, GAMMAS};
+use plotters::style::BLACK;
 
 /// The onset seen in the sweep: A² is linear in σ just above the pitchfork, so a line through
 /// the two lowest buckled points (A > 0.05) meets A = 0 at the onset.
@@ -134,7 +137,18 @@ fn sizes(sweep: &Sweep, out: &Path) -> Result<(), EpivmError> {
         "max_residual_linear_largest_three",
     ]);
     println!("σ_crit against plate size: the Hessian's zero crossing over Timoshenko's σ_crit − 1");
-    for &gamma in &GAMMAS {
+    let mut panel = Panel {
+        title: "σ_crit over plate size: Hessian zero / Timoshenko − 1".into(),
+        x_label: "1/√A (A: plate mid-plane area)".into(),
+        y_label: "excess over Timoshenko (%)".into(),
+        x_range: 0.0..0.1,
+        y_range: -2.0..40.0,
+        curves: Vec::new(),
+        marks: Vec::new(),
+    };
+    let mut x_max: f64 = 0.0;
+    let mut y_max: f64 = 0.0;
+    for (i, &gamma) in GAMMAS.iter().enumerate() {
         let rows = excesses(sweep, gamma);
         let line: Vec<String> = rows
             .iter()
@@ -155,6 +169,32 @@ fn sizes(sweep: &Sweep, out: &Path) -> Result<(), EpivmError> {
         let points: Vec<(f64, f64)> = rows.iter().map(|(p, _, e)| (area(*p), *e)).collect();
         let quadratic = extrapolate_quadratic(&points);
         let linear = extrapolate(&points[points.len().saturating_sub(3)..]);
+        let colour = gamma_colour(i);
+        let xs: Vec<(f64, f64)> = points
+            .iter()
+            .map(|&(a, e)| (1.0 / a.sqrt(), 100.0 * e))
+            .collect();
+        let own_max = xs.iter().fold(0.0f64, |m, p| m.max(p.0));
+        x_max = x_max.max(own_max);
+        y_max = xs.iter().fold(y_max, |m, p| m.max(p.1));
+        panel.marks.push(Marks {
+            points: xs,
+            colour,
+            marker: 0,
+        });
+        for (fit, line) in [(quadratic, Line::Solid), (linear, Line::Dashed)] {
+            if let Some(f) = fit {
+                let curve = (0..=50).map(|k| {
+                    let x = own_max * 1.05 * f64::from(k) / 50.0;
+                    (x, 100.0 * (f.bulk + f.slope * x + f.quadratic * x * x))
+                });
+                panel.curves.push(Curve {
+                    points: curve.collect(),
+                    colour,
+                    line,
+                });
+            }
+        }
         let show = |f: Option<EdgeFit>| {
             f.map_or("-".to_owned(), |f| {
                 format!(
@@ -182,5 +222,25 @@ fn sizes(sweep: &Sweep, out: &Path) -> Result<(), EpivmError> {
         ]);
     }
     per_size.write(&out.join("fig4_threshold_sizes.csv"))?;
-    bulk.write(&out.join("fig4_threshold_bulk.csv"))
+    bulk.write(&out.join("fig4_threshold_bulk.csv"))?;
+    panel.x_range = 0.0..x_max.max(0.01) * 1.1;
+    panel.y_range = -0.1 * y_max.max(1.0)..1.2 * y_max.max(1.0);
+    panel.curves.push(Curve {
+        points: vec![(0.0, 0.0), (panel.x_range.end, 0.0)],
+        colour: BLACK,
+        line: Line::Dotted,
+    });
+    let mut keys: Vec<(Key, String)> = GAMMAS
+        .iter()
+        .enumerate()
+        .map(|(i, g)| (Key::Colour(gamma_colour(i)), format!("Γa = Γb = {g}")))
+        .collect();
+    keys.push((Key::Marker(0), "3D VM (Hessian zero)".into()));
+    keys.push((
+        Key::Line(Line::Solid),
+        "quadratic in 1/√A, all sizes".into(),
+    ));
+    keys.push((Key::Line(Line::Dashed), "line, largest three sizes".into()));
+    keys.push((Key::Line(Line::Dotted), "Timoshenko".into()));
+    write_figure(&out.join("fig4_threshold.png"), &[panel], &keys, 2)
 }
