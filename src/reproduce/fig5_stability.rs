@@ -4,6 +4,7 @@
 //! deformation softens as the shells grow.
 
 use super::fig5::{Row, Set};
+use crate::commands::bench::log_slope;
 
 /// λ1 of a `stability` row (NaN for the others or without a converged analysis).
 pub(super) fn lowest_eigenvalue(row: &Row) -> f64 {
@@ -13,12 +14,6 @@ pub(super) fn lowest_eigenvalue(row: &Row) -> f64 {
     let summary = row.result.summary.as_ref();
     let first = summary.and_then(|s| s.get("lowest_eigenvalues")?.get(0)?.as_f64());
     first.unwrap_or(f64::NAN)
-}
-
-/// Least-squares slope of ln y against ln x.
-fn log_slope(points: &[(f64, f64)]) -> f64 {
-    let logs: Vec<(f64, f64)> = points.iter().map(|(x, y)| (x.ln(), y.ln())).collect();
-    super::fit_line(&logs).1
 }
 
 /// Prints λ1 per Γ and size, its growth exponent and whether every shell is a minimum.
