@@ -6,7 +6,7 @@
 //!   ⟨R⟩ = mean distance of the cell centres of mass from the shell centre, i.e. the mid-plane
 //!   radius up to O(h²/R));
 //! * `reference`: the continuum shell of `epivm_plugins::elastic_shell` (harmonic springs and
-//!   dihedral bending on the Caspar–Klug triangulation) over γ ∈ [10, 10⁴] at two sizes, α
+//!   dihedral bending on the Caspar–Klug triangulation) over γ ∈ [10, 10⁴] at three sizes, α
 //!   against its own relaxed γ = Y⟨R⟩²/κ;
 //! * `patterning` (d): (5, 0) at Γ = 1.1 with ΔΓ = Γa − Γb on the defects and their nearest
 //!   neighbours (`defect_patterning`, ring_depth 1);
@@ -166,7 +166,7 @@ fn plan(quick: bool) -> Plan {
         deltas: (-4..=4).map(|i| f64::from(75 * i) / 1000.0).collect(),
         collapse: vec![(2.0, 12), (3.0, 12)],
         stability_sizes: vec![3, 5, 8, 12],
-        ref_sizes: vec![(8, 0), (16, 0)],
+        ref_sizes: vec![(8, 0), (16, 0), (32, 0)],
         ref_gammas: (0..=12)
             .map(|i| 10f64.powf(1.0 + 0.25 * f64::from(i)))
             .collect(),

@@ -87,7 +87,11 @@ fn panel_a(area: &Area, rows: &[Row], k_ico: &KIco) -> Result<()> {
             chart
                 .draw_series(DashedLineSeries::new(line, 8, 5, style))?
                 .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8, 0)], style)
+                        + PathElement::new(vec![(12, 0), (20, 0)], style)
+                });
         }
     }
     let dotted = BLACK.stroke_width(1);
