@@ -122,31 +122,20 @@ fn stresses(plate: Plate, fractions: &[f64], full: bool) -> Vec<f64> {
     sigmas
 }
 
+/// A sweep point: the seeded plate (noise 0.02, half-wave deflection 0.1 h) relaxed under
+/// `sigma` to 1e-7 with the buckling observables.
 fn scene(plate: Plate, sigma: f64, max_steps: usize, vtk: bool) -> String {
-    let Plate { nx, ny, gamma } = plate;
-    let writers = if vtk {
-        r#"writers: [(name: "vtk", every: 0)],"#
-    } else {
-        ""
-    };
-    format!(
-        r#"Scene(
-    name: "buckling",
-    seed: 1,
-    generator: (name: "hex_plate", params: (nx: {nx}, ny: {ny}, gamma_apical: {gamma:?}, gamma_basal: {gamma:?}, noise: 0.02, deflection: 0.1)),
-    forces: [(name: "surface_tension")],
-    constraints: [(name: "volume_constraint")],
-    boundary_conditions: [
-        (name: "orthogonal_boundary"),
-        (name: "edge_stress", params: (sigma_xx: {s:?})),
-        (name: "simply_supported", params: (sides: "all")),
-        (name: "straight_edges", params: (sides: "all")),
-    ],
-    modifiers: [(name: "plate_strain"), (name: "plate_buckling")],
-    solver: (name: "lbfgs", stop: (max_force: 1e-7, max_steps: {max_steps})),
-    {writers}
-)"#,
-        s = -sigma
+    let modifiers = r#"modifiers: [(name: "plate_strain"), (name: "plate_buckling")],"#;
+    let tail = format!(
+        "{modifiers}\n    solver: (name: \"lbfgs\", stop: (max_force: 1e-7, max_steps: {max_steps})),"
+    );
+    compressed_plate(
+        "buckling",
+        plate,
+        ", noise: 0.02, deflection: 0.1",
+        sigma,
+        &tail,
+        vtk,
     )
 }
 
@@ -154,6 +143,23 @@ fn scene(plate: Plate, sigma: f64, max_steps: usize, vtk: bool) -> String {
 /// relaxed under `sigma`, then the lowest eigenvalues of its constrained Hessian; the modes go
 /// to VTK when `vtk`.
 fn flat_scene(plate: Plate, sigma: f64, max_steps: usize, vtk: bool) -> String {
+    let tail = format!(
+        "solver: (name: \"lbfgs\", stop: (max_force: 1e-9, max_steps: {max_steps})),\n    stability: Some((modes: 2, tolerance: 1e-9)),"
+    );
+    compressed_plate("buckling_stability", plate, "", sigma, &tail, vtk)
+}
+
+/// The scene text both share: a `hex_plate` under the uniaxial compression `sigma`, simply
+/// supported on all four sides with straight edges; `generator_extra` adds generator params,
+/// `tail` the modifiers, solver and analysis.
+fn compressed_plate(
+    name: &str,
+    plate: Plate,
+    generator_extra: &str,
+    sigma: f64,
+    tail: &str,
+    vtk: bool,
+) -> String {
     let Plate { nx, ny, gamma } = plate;
     let writers = if vtk {
         r#"writers: [(name: "vtk", every: 0)],"#
@@ -162,9 +168,9 @@ fn flat_scene(plate: Plate, sigma: f64, max_steps: usize, vtk: bool) -> String {
     };
     format!(
         r#"Scene(
-    name: "buckling_stability",
+    name: "{name}",
     seed: 1,
-    generator: (name: "hex_plate", params: (nx: {nx}, ny: {ny}, gamma_apical: {gamma:?}, gamma_basal: {gamma:?})),
+    generator: (name: "hex_plate", params: (nx: {nx}, ny: {ny}, gamma_apical: {gamma:?}, gamma_basal: {gamma:?}{generator_extra})),
     forces: [(name: "surface_tension")],
     constraints: [(name: "volume_constraint")],
     boundary_conditions: [
@@ -173,8 +179,7 @@ fn flat_scene(plate: Plate, sigma: f64, max_steps: usize, vtk: bool) -> String {
         (name: "simply_supported", params: (sides: "all")),
         (name: "straight_edges", params: (sides: "all")),
     ],
-    solver: (name: "lbfgs", stop: (max_force: 1e-9, max_steps: {max_steps})),
-    stability: Some((modes: 2, tolerance: 1e-9)),
+    {tail}
     {writers}
 )"#,
         s = -sigma

@@ -103,6 +103,18 @@ fn shortest_edge(index: &MeshIndex, x: &[Vector3<f64>], c: usize) -> f64 {
 }
 
 impl CollapseDetector {
+    /// A detector with nothing seen yet (set up at the first step).
+    fn new(params: CollapseParams) -> Self {
+        Self {
+            params,
+            initial_areas: Vec::new(),
+            min_edge: 0.0,
+            flagged: Vec::new(),
+            events: Vec::new(),
+            min_fractions: [f64::INFINITY; 2],
+        }
+    }
+
     fn start(&mut self, index: &MeshIndex, x: &[Vector3<f64>]) {
         let mut points = Vec::new();
         self.initial_areas = (0..index.cell_count())
@@ -238,7 +250,7 @@ inventory::submit! {
                     return Err(params.error(name, format!("must lie in [0, 1), got {v}")));
                 }
             }
-            Ok(Box::new(CollapseDetector { params: p, initial_areas: Vec::new(), min_edge: 0.0, flagged: Vec::new(), events: Vec::new(), min_fractions: [f64::INFINITY; 2] }))
+            Ok(Box::new(CollapseDetector::new(p)))
         },
     }
 }
@@ -298,14 +310,7 @@ mod tests {
         let population = HexPlate::new(3, 3, 1.0).generate(0).unwrap();
         let index = MeshIndex::build(&population.mesh);
         let x = index.gather_positions(&population.mesh);
-        let mut detector = CollapseDetector {
-            params: CollapseParams::default(),
-            initial_areas: Vec::new(),
-            min_edge: 0.0,
-            flagged: Vec::new(),
-            events: Vec::new(),
-            min_fractions: [f64::INFINITY; 2],
-        };
+        let mut detector = CollapseDetector::new(CollapseParams::default());
         detector
             .after_step(&context(&population, &index, &x, 1))
             .unwrap();
@@ -342,17 +347,10 @@ mod tests {
         let population = HexPlate::new(3, 3, 1.0).generate(0).unwrap();
         let index = MeshIndex::build(&population.mesh);
         let x = index.gather_positions(&population.mesh);
-        let mut detector = CollapseDetector {
-            params: CollapseParams {
-                action: CollapseAction::Stop,
-                ..Default::default()
-            },
-            initial_areas: Vec::new(),
-            min_edge: 0.0,
-            flagged: Vec::new(),
-            events: Vec::new(),
-            min_fractions: [f64::INFINITY; 2],
-        };
+        let mut detector = CollapseDetector::new(CollapseParams {
+            action: CollapseAction::Stop,
+            ..Default::default()
+        });
         assert!(detector
             .after_step(&context(&population, &index, &x, 1))
             .is_ok());
