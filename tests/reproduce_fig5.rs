@@ -53,6 +53,16 @@ fn quick_fig5_facets_patterns_collapses_and_resumes() {
     assert!(num(large, "converged") == 1.0 && num(large, "max_volume_error") < 1e-10);
     assert!(rows.iter().any(|r| r["model"] == "reference"));
 
+    // fig5_kico.csv: the main fit (all Γ, T ≥ 25, against the largest reference) comes first.
+    let fits = read_csv(&out.join("fig5_kico.csv"));
+    assert_eq!(fits[0]["gammas"], "all");
+    assert!(
+        num(&fits[0], "k_ico") > 0.0 && num(&fits[0], "points") >= 1.0,
+        "{:?}",
+        fits[0]
+    );
+    assert_eq!(num(&fits[0], "k_ico"), num(&rows[0], "k_ico"));
+
     // Stability: the relaxed (3, 0) shell is a minimum, its lowest deformation eigenvalue
     // (measured 0.060) far above the products' finite-difference noise (≈ 1e-9 here).
     let stable = find(&rows, "stability", size(3.0));

@@ -253,6 +253,8 @@ pub fn reproduce(options: &Options) -> Result<(), EpivmError> {
         .all(|r| param(&r.result, "h") == r.shell.h.to_string()));
     let k_ico = fit(&rows);
     write_csv(&rows, &k_ico, &options.out)?;
+    let reference = super::fig5_kico::reference_sizes(&rows).last().copied();
+    k_ico.write_csv(reference, &options.out.join("fig5_kico.csv"))?;
     super::fig5_table::print(&rows, &k_ico);
     super::fig5_stability::print(&rows);
     super::fig5_plots::write(&rows, &k_ico, &options.out.join("fig5.png"))

@@ -1,8 +1,13 @@
 //! Fig. 5(a)'s k_ico: which faceting rows enter the fit, the fit to all Γ at once and per Γ,
 //! against each reference size, and how it moves as more of the small shells are left out.
 
+use std::path::Path;
+
+use epivm_core::error::EpivmError;
+
 use super::fig5::{Row, Set};
 use super::fig5_fit::{bootstrap_sd, fit_k, rms_log_residual, LogCurve};
+use super::{Cell, Csv};
 
 /// Smallest shells left out of the fit (the paper's finite-size deviation): T below this.
 pub const FIT_MIN_T: u32 = 25;
@@ -144,5 +149,65 @@ pub(super) fn fit(rows: &[Row]) -> KIco {
         per_gamma,
         per_reference,
         per_size_cut,
+    }
+}
+
+impl KIco {
+    /// fig5_kico.csv: one row per fit — `gammas` "all" or one Γ, `min_t` the smallest T in it,
+    /// `reference_h`, `reference_k` the reference size it is laid onto, `points` (all-Γ main fit
+    /// only), `k_ico`, `bootstrap_sd` and `rms_log_residual` (main fit only, else empty).
+    pub(super) fn write_csv(
+        &self,
+        reference: Option<(u32, u32)>,
+        path: &Path,
+    ) -> Result<(), EpivmError> {
+        let mut csv = Csv::new(&[
+            "gammas",
+            "min_t",
+            "reference_h",
+            "reference_k",
+            "points",
+            "k_ico",
+            "bootstrap_sd",
+            "rms_log_residual",
+        ]);
+        let nan = f64::NAN;
+        let largest = reference.map_or([nan; 2], |(h, k)| [h.into(), k.into()]);
+        // (Γ or "all", smallest T, reference (h, k), k_ico); the main fit's spread goes on its row.
+        let mut fits: Vec<(String, u32, [f64; 2], f64)> =
+            vec![("all".into(), FIT_MIN_T, largest, self.value)];
+        fits.extend(
+            self.per_gamma
+                .iter()
+                .map(|&(g, k)| (format!("{g}"), FIT_MIN_T, largest, k)),
+        );
+        fits.extend(
+            self.per_reference
+                .iter()
+                .map(|&(h, kk, k)| ("all".into(), FIT_MIN_T, [h.into(), kk.into()], k)),
+        );
+        for cut in &self.per_size_cut {
+            fits.push(("all".into(), cut.min_t, largest, cut.all));
+            fits.extend(
+                cut.per_gamma
+                    .iter()
+                    .map(|&(g, k)| (format!("{g}"), cut.min_t, largest, k)),
+            );
+        }
+        for (i, (gammas, min_t, [h, k], value)) in fits.into_iter().enumerate() {
+            let main = i == 0;
+            let only_main = |v: f64| Cell::Num(if main { v } else { nan });
+            csv.push(vec![
+                Cell::Text(gammas),
+                Cell::Num(min_t.into()),
+                Cell::Num(h),
+                Cell::Num(k),
+                only_main(self.points as f64),
+                Cell::Num(value),
+                only_main(self.bootstrap_sd),
+                only_main(self.rms),
+            ]);
+        }
+        csv.write(path)
     }
 }
