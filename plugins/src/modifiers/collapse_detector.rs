@@ -303,6 +303,24 @@ mod tests {
         }
     }
 
+    /// `x` with cell `c`'s apical face shrunk towards its vertex mean by `factor` (area × factor²).
+    fn squeeze_apical_face(
+        index: &MeshIndex,
+        x: &[Vector3<f64>],
+        c: usize,
+        factor: f64,
+    ) -> Vec<Vector3<f64>> {
+        let (f, _) = index.cell_face_of_kind(c, FaceKind::Apical).unwrap();
+        let ids = index.face_vertices(f);
+        let centre: Vector3<f64> =
+            ids.iter().map(|&v| x[v as usize]).sum::<Vector3<f64>>() / ids.len() as f64;
+        let mut y = x.to_vec();
+        for &v in ids {
+            y[v as usize] = centre + (x[v as usize] - centre) * factor;
+        }
+        y
+    }
+
     #[test]
     fn regression_a_cell_with_a_short_edge_still_records_its_membrane_collapse() {
         // Before: one flag per cell, so the first event hid the others, and the edge scale
@@ -321,14 +339,7 @@ mod tests {
             "{}",
             detector.min_edge
         );
-        let (f, _) = index.cell_face_of_kind(4, FaceKind::Apical).unwrap();
-        let mut y = x.clone();
-        let ids = index.face_vertices(f);
-        let centre: Vector3<f64> =
-            ids.iter().map(|&v| x[v as usize]).sum::<Vector3<f64>>() / ids.len() as f64;
-        for &v in ids {
-            y[v as usize] = centre + (x[v as usize] - centre) * 0.02;
-        }
+        let y = squeeze_apical_face(&index, &x, 4, 0.02);
         detector
             .after_step(&context(&population, &index, &y, 2))
             .unwrap();
@@ -355,14 +366,7 @@ mod tests {
             .after_step(&context(&population, &index, &x, 1))
             .is_ok());
         // Shrink cell 4's apical face towards its centroid: area × 0.01.
-        let (f, _) = index.cell_face_of_kind(4, FaceKind::Apical).unwrap();
-        let mut y = x.clone();
-        let ids = index.face_vertices(f);
-        let centre: Vector3<f64> =
-            ids.iter().map(|&v| x[v as usize]).sum::<Vector3<f64>>() / ids.len() as f64;
-        for &v in ids {
-            y[v as usize] = centre + (x[v as usize] - centre) * 0.1;
-        }
+        let y = squeeze_apical_face(&index, &x, 4, 0.1);
         let stopped = detector.after_step(&context(&population, &index, &y, 2));
         assert!(
             matches!(stopped, Err(Diagnosis::Stopped { .. })),
