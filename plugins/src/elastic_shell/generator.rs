@@ -12,10 +12,11 @@ use serde::Deserialize;
 
 use super::topology::edges;
 use super::{REST_LENGTH, RIGIDITY, STIFFNESS};
+use crate::generators::caspar_klug::generator::checked_indices;
 use crate::generators::caspar_klug::{icosadeltahedral_points, spherical_delaunay};
 
 /// Largest triangulation number accepted from a scene (~10⁵ vertices).
-const MAX_SCENE_T: i64 = 10_000;
+const MAX_SCENE_T: u64 = 10_000;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -74,18 +75,7 @@ impl TriangulatedShell {
     }
 
     fn validate(&self, params: &Params) -> Result<(), ConfigError> {
-        for (name, n) in [("h", self.h), ("k", self.k)] {
-            if n < 0 {
-                return Err(params.error(name, format!("must be non-negative, got {n}")));
-            }
-        }
-        if self.h + self.k < 1 {
-            return Err(params.error("h", "h + k must be at least 1"));
-        }
-        let t = self.h * self.h + self.h * self.k + self.k * self.k;
-        if t > MAX_SCENE_T {
-            return Err(params.error("h", format!("T = {t} exceeds the supported {MAX_SCENE_T}")));
-        }
+        checked_indices(params, self.h, self.k, MAX_SCENE_T)?;
         params.require_positive("stiffness", self.stiffness)?;
         params.require_non_negative("rigidity", self.rigidity)?;
         params.require_non_negative("noise", self.noise)?;

@@ -17,6 +17,10 @@ use serde::Deserialize;
 
 use super::prism_layer::{build_prism_layer, perturb, validate_tensions, PolygonNetwork};
 
+/// Most cells a plate may have: 4·10⁵ (about 0.8 GB for `epivm check`, ~2 KB a cell). The
+/// per-axis limit alone let (2000, 2000), 4·10⁶ cells, through to abort at 7 GB.
+const MAX_PLATE_CELLS: i64 = 400_000;
+
 /// ζ = 3√3/2: area of a regular hexagon of unit edge.
 pub const ZETA: f64 = 2.598_076_211_353_316;
 
@@ -76,6 +80,16 @@ impl HexPlate {
             if n > 2000 {
                 return Err(params.error(name, format!("{n} is larger than the supported 2000")));
             }
+        }
+        // Both are at most 2000 here, so the product cannot overflow.
+        if self.nx * self.ny > MAX_PLATE_CELLS {
+            return Err(params.error(
+                "nx",
+                format!(
+                    "nx·ny = {} cells exceeds the supported {MAX_PLATE_CELLS}",
+                    self.nx * self.ny
+                ),
+            ));
         }
         validate_tensions(
             params,

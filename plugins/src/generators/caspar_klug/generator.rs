@@ -13,8 +13,47 @@ use super::caspar_klug_network;
 use crate::generators::prism_layer::{build_prism_layer, validate_tensions, PolygonNetwork};
 use crate::theory::reference::h_min;
 
-/// Largest triangulation number accepted from a scene (~10⁶ cells).
-const MAX_SCENE_T: i64 = 100_000;
+/// Largest triangulation number accepted from a scene: 10T + 2 ≈ 4·10⁵ cells, about 0.7 GB for
+/// `epivm check`. Verified to build up to (230, 0), T = 52 900; from (250, 0) the hull's
+/// orientation predicates meet near-coplanar points ("numerical inconsistency").
+const MAX_SCENE_T: u64 = 40_000;
+
+/// The indices (h, k) of a scene checked: non-negative, not both zero, and T = h² + hk + k² at
+/// most `max_t`, computed without overflow whatever the numbers given (i64 products of large
+/// indices used to wrap past the limit, and `check` then spun or aborted on the allocation).
+pub(crate) fn checked_indices(
+    params: &Params,
+    h: i64,
+    k: i64,
+    max_t: u64,
+) -> Result<(u32, u32), ConfigError> {
+    let mut indices = [0u32; 2];
+    for (slot, (name, n)) in indices.iter_mut().zip([("h", h), ("k", k)]) {
+        if n < 0 {
+            return Err(params.error(name, format!("must be non-negative, got {n}")));
+        }
+        *slot = u32::try_from(n).map_err(|_| {
+            params.error(
+                name,
+                format!("{n} is far beyond the supported T <= {max_t}"),
+            )
+        })?;
+    }
+    let [h, k] = indices;
+    if h == 0 && k == 0 {
+        return Err(params.error("h", "h and k cannot both be 0"));
+    }
+    // Exact in u128 for any u32 indices.
+    let (h128, k128) = (u128::from(h), u128::from(k));
+    let t = h128 * h128 + h128 * k128 + k128 * k128;
+    if t > u128::from(max_t) {
+        return Err(params.error(
+            "h",
+            format!("T = h² + hk + k² = {t} exceeds the supported {max_t}"),
+        ));
+    }
+    Ok((h, k))
+}
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -50,23 +89,7 @@ impl CasparKlug {
     }
 
     fn validate(&self, params: &Params) -> Result<(), ConfigError> {
-        for (name, n) in [("h", self.h), ("k", self.k)] {
-            if n < 0 {
-                return Err(params.error(name, format!("must be non-negative, got {n}")));
-            }
-        }
-        if self.h == 0 && self.k == 0 {
-            return Err(params.error("h", "h and k cannot both be 0"));
-        }
-        if self.triangulation_number() > MAX_SCENE_T {
-            return Err(params.error(
-                "h",
-                format!(
-                    "T = {} exceeds the supported {MAX_SCENE_T}",
-                    self.triangulation_number()
-                ),
-            ));
-        }
+        checked_indices(params, self.h, self.k, MAX_SCENE_T)?;
         validate_tensions(
             params,
             [self.gamma_apical, self.gamma_basal, self.gamma_lateral],

@@ -50,8 +50,10 @@ pub fn icosahedron() -> Icosahedron {
 
 /// The Caspar–Klug triangulation number `T = h² + hk + k²`.
 pub fn triangulation_number(h: u32, k: u32) -> u64 {
-    let (h, k) = (u64::from(h), u64::from(k));
-    h * h + h * k + k * k
+    // In u128: for indices near u32::MAX the sum exceeds u64; such T saturate (far above any
+    // size limit) instead of wrapping below it.
+    let (h, k) = (u128::from(h), u128::from(k));
+    u64::try_from(h * h + h * k + k * k).unwrap_or(u64::MAX)
 }
 
 /// Barycentric numerators `[n0, n1, n2]` (summing to `T`) of all lattice points inside or on the
