@@ -56,20 +56,26 @@ pub struct CriticalStress {
 
 /// Timoshenko's σ_crit minimised over integer m ≥ 1 (supplement Eq. (S56)).
 ///
-/// `m + r/m` (r = L_x²/L_y²) is convex in m, so the scan stops at the first increase.
+/// `m + r/m` (r = L_x²/L_y²) is convex in m with its real minimum at m = √r = L_x/L_y, so the
+/// integer minimum is one of the two integers around it: O(1) whatever the sizes (a scan up
+/// from m = 1 never ended when overflowing inputs made every σ NaN).
 pub fn timoshenko_critical_stress(kappa: f64, lx: f64, ly: f64) -> CriticalStress {
-    let mut best = CriticalStress {
-        sigma: timoshenko_stress_for_mode(kappa, lx, ly, 1),
-        mode: 1,
+    let ratio = lx / ly;
+    let below = if ratio.is_finite() && ratio >= 1.0 {
+        ratio.floor().min(f64::from(u32::MAX - 1)) as u32
+    } else {
+        1
     };
-    for m in 2.. {
-        let sigma = timoshenko_stress_for_mode(kappa, lx, ly, m);
-        if sigma >= best.sigma {
-            break;
-        }
-        best = CriticalStress { sigma, mode: m };
+    let candidates = [below, below + 1].map(|mode| CriticalStress {
+        sigma: timoshenko_stress_for_mode(kappa, lx, ly, mode),
+        mode,
+    });
+    // The lower σ; the lower mode on a tie (and when σ is NaN).
+    if candidates[1].sigma < candidates[0].sigma {
+        candidates[1]
+    } else {
+        candidates[0]
     }
-    best
 }
 
 /// σ_crit of a reference VM plate `(n_x, n_y)` with κ(G, k_c) (supplement Eqs. (S41), (S56)).
@@ -101,7 +107,7 @@ mod tests {
 
     #[test]
     fn mode_selection_matches_brute_force() {
-        for ratio in [0.5, 1.0, 1.3, 2.0, 2.5, 3.0, 7.7] {
+        for ratio in [0.5, 1.0, 1.3, 2.0, 2.5, 3.0, 7.7, 11.3, 40.2] {
             let (lx, ly) = (ratio * 10.0, 10.0);
             let c = timoshenko_critical_stress(1.0, lx, ly);
             let brute = (1..100)
@@ -111,6 +117,20 @@ mod tests {
         }
         // Aspect 2.5 lies between the m = 2 / m = 3 crossover (√6 ≈ 2.449) and √12.
         assert_eq!(timoshenko_critical_stress(1.0, 25.0, 10.0).mode, 3);
+    }
+
+    #[test]
+    fn overflowing_inputs_end_the_mode_search() {
+        // `epivm theory --gamma-apical 1e308 ...` never returned: every σ was NaN and the scan
+        // over m waited for an increase that never came.
+        for (kappa, lx, ly) in [
+            (f64::INFINITY, 1e300, 1e-300),
+            (f64::NAN, 1.0, 1.0),
+            (1.0, f64::INFINITY, 1.0),
+        ] {
+            let c = timoshenko_critical_stress(kappa, lx, ly);
+            assert!(!c.sigma.is_finite() || c.sigma == 0.0, "{c:?}");
+        }
     }
 
     #[test]

@@ -1,5 +1,5 @@
-//! Sizes that used to hang or abort `epivm check` (found by fuzzing): each is refused at once
-//! with exit 2 and one line naming the field.
+//! Inputs that used to hang, abort or panic (found by fuzzing and by hand): each is refused at
+//! once with exit 2 and one line naming the field or flag.
 
 mod common;
 
@@ -80,5 +80,42 @@ fn a_caspar_klug_shell_beyond_what_the_hull_builds_is_refused() {
         r#"(name: "caspar_klug", params: (h: 316, k: 0))"#,
         "generator.params.h",
         "exceeds the supported 40000",
+    );
+}
+
+fn timed(args: &[&str]) -> (std::process::Output, Duration) {
+    let start = Instant::now();
+    let out = run(args);
+    (out, start.elapsed())
+}
+
+#[test]
+fn theory_with_overflowing_tensions_returns_at_once() {
+    // `theory --gamma-apical 1e308 --gamma-basal 1e308` never returned.
+    let (out, elapsed) = timed(&[
+        "theory",
+        "--gamma-apical",
+        "1e308",
+        "--gamma-basal",
+        "1e308",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("--gamma-apical/--gamma-basal"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(elapsed < Duration::from_secs(5), "took {elapsed:?}");
+}
+
+#[test]
+fn theory_refuses_a_negative_tension_as_a_value_not_as_an_unknown_flag() {
+    // `--gamma-apical -1` was rejected as "unexpected argument '-1'".
+    let (out, _) = timed(&["theory", "--gamma-apical", "-1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("--gamma-apical: must be a positive number, got -1"),
+        "{}",
+        stderr(&out)
     );
 }
