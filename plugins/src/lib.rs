@@ -5,6 +5,8 @@
 //! component registers itself with the core registry; a binary links them with
 //! `use epivm_plugins as _;`.
 
+/// Self-contact: interpenetrating faces, found through an R-tree of their fan triangles.
+pub mod contact;
 /// The continuum reference model: a triangulated elastic shell (springs + dihedral bending).
 pub mod elastic_shell;
 /// Mesh generators (hexagonal plate, ...).
