@@ -4,10 +4,17 @@
 //! restoring g = 0 is the minimum-norm Newton iteration x ← x − JᵀG⁻¹g. G is SPD and as sparse
 //! as the cell adjacency; it is factorised by faer's sparse Cholesky, reusing the symbolic
 //! factorisation while the sparsity pattern is unchanged.
+//!
+//! The numeric factorisation and the solves are sequential (`Par::Seq`, passed explicitly, so no
+//! process-wide faer setting is needed): the kernels already use the threads, and a parallel
+//! supernodal Cholesky could sum in a thread-dependent order, which would break bitwise
+//! reproducibility across thread counts.
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::Side;
+use std::sync::Arc;
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
+use faer::{Conj, Par, Side};
 use nalgebra::Vector3;
 
 use crate::constraint::ConstraintRows;
@@ -31,22 +38,28 @@ struct AssemblyPlan {
     /// Products of merged coefficients: (group a, group b, slot in `values`).
     products: Vec<(u32, u32, u32)>,
     symbolic_matrix: faer::sparse::SymbolicSparseColMat<usize>,
-    symbolic: SymbolicLlt<usize>,
+    symbolic: Arc<SymbolicCholesky<usize>>,
     value_count: usize,
 }
 
-/// A factorised Gram matrix for one set of rows.
+/// A factorised Gram matrix for one set of rows: the symbolic structure and the values of L.
 pub struct GramFactor {
-    llt: Option<Llt<usize, f64>>,
+    llt: Option<(Arc<SymbolicCholesky<usize>>, Vec<f64>)>,
     size: usize,
 }
 
 impl GramFactor {
     /// Solves Gλ = rhs in place.
     pub fn solve(&self, rhs: &mut [f64]) {
-        if let Some(llt) = &self.llt {
+        if let Some((symbolic, values)) = &self.llt {
             let column = faer::MatMut::from_column_major_slice_mut(rhs, self.size, 1);
-            llt.solve_in_place(column);
+            let mut buffer = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+            LltRef::new(symbolic, values).solve_in_place_with_conj(
+                Conj::No,
+                column,
+                Par::Seq,
+                MemStack::new(&mut buffer),
+            );
         }
     }
 }
@@ -128,8 +141,14 @@ impl AssemblyPlan {
         let value_count = row_idx.len();
         let symbolic_matrix =
             faer::sparse::SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        let symbolic =
-            SymbolicLlt::try_new(symbolic_matrix.as_ref(), Side::Lower).map_err(singular)?;
+        let symbolic = factorize_symbolic_cholesky(
+            symbolic_matrix.as_ref(),
+            Side::Lower,
+            Default::default(),
+            Default::default(),
+        )
+        .map_err(singular)?;
+        let symbolic = Arc::new(symbolic);
         Ok(Self {
             signature,
             group_offsets,
@@ -172,10 +191,22 @@ impl GramSolver {
             values[slot as usize] += merged[a as usize].dot(&merged[b as usize]);
         }
         let matrix = faer::sparse::SparseColMatRef::new(plan.symbolic_matrix.as_ref(), &values);
-        let llt = Llt::try_new_with_symbolic(plan.symbolic.clone(), matrix, Side::Lower)
+        let symbolic = &plan.symbolic;
+        let mut factor = vec![0.0; symbolic.len_val()];
+        let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        symbolic
+            .factorize_numeric_llt(
+                &mut factor,
+                matrix,
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut MemBuffer::new(scratch)),
+                Default::default(),
+            )
             .map_err(singular)?;
         Ok(GramFactor {
-            llt: Some(llt),
+            llt: Some((Arc::clone(symbolic), factor)),
             size: n,
         })
     }

@@ -44,8 +44,6 @@ pub struct BenchOptions {
 }
 
 pub fn bench(args: BenchArgs) -> Result<ExitCode, EpivmError> {
-    // Sequential sparse Cholesky, as in `Simulation::run`: the threads go to the kernels.
-    faer::set_global_parallelism(faer::Par::Seq);
     match args.what {
         BenchWhat::Kernels(o) => super::bench_kernels::kernels(&o),
         BenchWhat::Relax(o) => super::bench_relax::relax(&o),
