@@ -19,7 +19,7 @@ use epivm_core::prelude::*;
 use serde::Deserialize;
 
 use super::measure::{require_below, Measured};
-use super::step_check::restore_and_check;
+use super::step_check::{reject_energy_rise, restore_and_check, shrink_until_accepted, Rejection};
 
 type V3 = Vector3<f64>;
 
@@ -133,63 +133,46 @@ impl Solver for AdaptiveEuler {
         state: &mut SolverState,
     ) -> Result<StepReport, Diagnosis> {
         let step = state.step + 1;
-        let mut rejected = 0;
-        loop {
-            let current = self.current.as_ref().expect("initialize() runs first");
-            let dt = self.dt;
+        let current = self.current.as_ref().expect("initialize() runs first");
+        let p = &self.params;
+        let mut dt = self.dt;
+        let accepted = shrink_until_accepted(&mut dt, p.dt_min, step, |dt, _| {
             let mut trial: Vec<V3> = state
                 .positions
                 .iter()
                 .zip(&current.force)
                 .map(|(x, f)| x + f * dt)
                 .collect();
-            let allowed =
-                current.energy + self.params.energy_rise_tolerance * current.energy.abs().max(1.0);
-            let outcome = restore_and_check(system, &mut trial, current.inverted, step)
-                .and_then(|()| Measured::at(system, &trial, step))
-                .and_then(|next| {
-                    if next.energy > allowed {
-                        let rise = next.energy - current.energy;
-                        return Err(Diagnosis::EnergyRose { rise, step });
-                    }
-                    let scale = dt * max_norm(&current.force);
-                    let local = local_error(dt, &current.force, &next.force);
-                    let err = if scale > 0.0 { local / scale } else { 0.0 };
-                    Ok((next, err))
-                });
-            let (shrink, problem) = match outcome {
-                Ok((next, err)) if err <= self.params.tolerance => {
-                    let report = next.report(dt, rejected);
-                    state.positions = trial;
-                    state.time += dt;
-                    self.current = Some(next);
-                    let grown = dt * self.factor(err);
-                    self.dt = grown.clamp(self.params.dt_min, self.params.dt_max);
-                    return Ok(report);
-                }
-                Ok((_, err)) => (
-                    self.factor(err).min(0.5),
-                    Diagnosis::Stopped {
+            restore_and_check(system, &mut trial, current.inverted, step)?;
+            let next = Measured::at(system, &trial, step)?;
+            reject_energy_rise(current.energy, next.energy, p.energy_rise_tolerance, step)?;
+            let scale = dt * max_norm(&current.force);
+            let local = local_error(dt, &current.force, &next.force);
+            let err = if scale > 0.0 { local / scale } else { 0.0 };
+            if err > p.tolerance {
+                return Err(Rejection {
+                    shrink: self.factor(err).min(0.5),
+                    problem: Diagnosis::Stopped {
                         by: "adaptive_euler".into(),
                         reason: format!(
                             "local error {err:.3e} above the tolerance {:.1e}",
-                            self.params.tolerance
+                            p.tolerance
                         ),
                         step,
                     },
-                ),
-                Err(problem) => (0.5, problem),
-            };
-            rejected += 1;
-            self.dt = dt * shrink;
-            if self.dt < self.params.dt_min {
-                return Err(Diagnosis::StepCollapse {
-                    dt_min: self.params.dt_min,
-                    step,
-                    last: Box::new(problem),
                 });
             }
-        }
+            Ok((trial, next, err))
+        });
+        self.dt = dt;
+        let ((trial, next, err), rejected) = accepted?;
+        let report = next.report(dt, rejected);
+        state.positions = trial;
+        state.time += dt;
+        self.current = Some(next);
+        let grown = dt * self.factor(err);
+        self.dt = grown.clamp(self.params.dt_min, self.params.dt_max);
+        Ok(report)
     }
 }
 

@@ -16,7 +16,7 @@ use epivm_core::prelude::*;
 use serde::Deserialize;
 
 use super::measure::{axpy, dot, require_below, Measured};
-use super::step_check::restore_and_check;
+use super::step_check::{restore_and_check, shrink_until_accepted};
 
 type V3 = Vector3<f64>;
 
@@ -178,12 +178,19 @@ impl Solver for Fire {
         self.iteration += 1;
         let mut start = state.positions.clone();
         self.adapt(&mut start, step)?;
-        let mut rejected = 0;
-        loop {
+        let mut dt = self.dt;
+        let accepted = shrink_until_accepted(&mut dt, self.params.dt_stop, step, |dt, rejected| {
+            if rejected > 0 {
+                // Retry from the last accepted state, at rest, with fresh mixing.
+                self.alpha = self.params.alpha_start;
+                self.downhill = 0;
+                self.velocity.fill(V3::zeros());
+                start.clone_from(&state.positions);
+            }
             let current = self.current.as_ref().expect("initialize() runs first");
             // Semi-implicit Euler with the FIRE mixing of v towards F̂.
             let mut v = self.velocity.clone();
-            axpy(&mut v, self.dt, &current.force);
+            axpy(&mut v, dt, &current.force);
             let force_norm = dot(&current.force, &current.force).sqrt();
             if force_norm > 0.0 {
                 let v_norm = dot(&v, &v).sqrt();
@@ -191,37 +198,22 @@ impl Solver for Fire {
                 axpy(&mut v, self.alpha * v_norm / force_norm, &current.force);
             }
             let mut trial = start.clone();
-            axpy(&mut trial, self.dt, &v);
-            let outcome = restore_and_check(system, &mut trial, current.inverted, step)
-                .and_then(|()| Measured::at(system, &trial, step))
-                .and_then(|next| system.project(&trial, &mut v).map(|()| next));
-            match outcome {
-                Ok(next) => {
-                    self.uphill_rise = self.uphill_rise.max(next.energy - current.energy);
-                    let report = next.report(self.dt, rejected);
-                    state.positions = trial;
-                    state.time += 1.0;
-                    self.velocity = v;
-                    self.current = Some(next);
-                    return Ok(report);
-                }
-                Err(problem) => {
-                    rejected += 1;
-                    self.dt *= 0.5;
-                    self.alpha = self.params.alpha_start;
-                    self.downhill = 0;
-                    self.velocity.fill(V3::zeros());
-                    start.clone_from(&state.positions);
-                    if self.dt < self.params.dt_stop {
-                        return Err(Diagnosis::StepCollapse {
-                            dt_min: self.params.dt_stop,
-                            step,
-                            last: Box::new(problem),
-                        });
-                    }
-                }
-            }
-        }
+            axpy(&mut trial, dt, &v);
+            restore_and_check(system, &mut trial, current.inverted, step)?;
+            let next = Measured::at(system, &trial, step)?;
+            system.project(&trial, &mut v)?;
+            Ok((trial, next, v))
+        });
+        self.dt = dt;
+        let ((trial, next, v), rejected) = accepted?;
+        let current = self.current.as_ref().expect("initialize() runs first");
+        self.uphill_rise = self.uphill_rise.max(next.energy - current.energy);
+        let report = next.report(dt, rejected);
+        state.positions = trial;
+        state.time += 1.0;
+        self.velocity = v;
+        self.current = Some(next);
+        Ok(report)
     }
 }
 

@@ -17,7 +17,7 @@ use epivm_core::prelude::*;
 use serde::Deserialize;
 
 use super::measure::{axpy, difference, dot, require_below, Measured};
-use super::step_check::restore_and_check;
+use super::step_check::restored_energy;
 
 type V3 = Vector3<f64>;
 
@@ -147,14 +147,8 @@ impl Lbfgs {
             let mut trial = x.to_vec();
             axpy(&mut trial, a, d);
             let outcome =
-                restore_and_check(system, &mut trial, current.inverted, step).and_then(|()| {
-                    let e = system.energy(&trial);
-                    if !e.is_finite() {
-                        Err(Diagnosis::NonFinite {
-                            what: "energy",
-                            step,
-                        })
-                    } else if e > current.energy + p.armijo * a * slope + allowed_noise {
+                restored_energy(system, &mut trial, current.inverted, step).and_then(|e| {
+                    if e > current.energy + p.armijo * a * slope + allowed_noise {
                         Err(Diagnosis::EnergyRose {
                             rise: e - current.energy,
                             step,

@@ -4,18 +4,21 @@
 //! retried with half the step; the step grows back towards `dt` after accepted steps. A run
 //! whose step shrinks below `dt_min` stops with the last diagnosis.
 
-use epivm_core::geometry::quality::first_inverted_face;
 use epivm_core::prelude::*;
 use serde::Deserialize;
 
-use super::step_check::restore_and_check;
+use super::measure::Measured;
+use super::step_check::{reject_energy_rise, restore_and_check, shrink_until_accepted};
 
+/// Parameters of `overdamped_euler`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EulerParams {
+    /// The time step (and the largest one after rejections).
     pub dt: f64,
+    /// Stop with a diagnosis when rejections shrink the step below this.
     pub dt_min: f64,
-    /// Reject a step that raises the energy by more than this fraction of |E|.
+    /// Reject a step that raises the energy by more than this fraction of max(|E|, 1).
     pub energy_rise_tolerance: f64,
 }
 
@@ -29,49 +32,21 @@ impl Default for EulerParams {
     }
 }
 
-struct Current {
-    energy: f64,
-    terms: Vec<(String, f64)>,
-    force: Vec<Vector3<f64>>,
-    inverted: bool,
-}
-
 /// Forward Euler with projection and step rejection.
 pub struct OverdampedEuler {
     params: EulerParams,
     dt: f64,
-    current: Option<Current>,
+    current: Option<Measured>,
 }
 
 impl OverdampedEuler {
+    /// A solver starting at the step `params.dt`.
     pub fn new(params: EulerParams) -> Self {
         let dt = params.dt;
         Self {
             params,
             dt,
             current: None,
-        }
-    }
-
-    fn measure(system: &mut System, x: &[Vector3<f64>]) -> Result<Current, Diagnosis> {
-        let eval = system.evaluate(x);
-        let force = system.projected_force(x, &eval.gradient)?;
-        Ok(Current {
-            energy: eval.energy,
-            terms: eval.terms,
-            force,
-            inverted: first_inverted_face(&system.index, x).is_some(),
-        })
-    }
-
-    fn report(&self, rejected: usize) -> StepReport {
-        let c = self.current.as_ref().expect("initialised");
-        StepReport {
-            energy: c.energy,
-            energy_terms: c.terms.clone(),
-            max_force: max_norm(&c.force),
-            dt: self.dt,
-            rejected,
         }
     }
 }
@@ -86,8 +61,10 @@ impl Solver for OverdampedEuler {
         system: &mut System,
         state: &mut SolverState,
     ) -> Result<StepReport, Diagnosis> {
-        self.current = Some(Self::measure(system, &state.positions)?);
-        Ok(self.report(0))
+        let current = Measured::at(system, &state.positions, state.step)?;
+        let report = current.report(self.dt, 0);
+        self.current = Some(current);
+        Ok(report)
     }
 
     fn step(
@@ -96,58 +73,31 @@ impl Solver for OverdampedEuler {
         state: &mut SolverState,
     ) -> Result<StepReport, Diagnosis> {
         let step = state.step + 1;
-        let mut rejected = 0;
-        loop {
-            let current = self.current.as_ref().expect("initialize() runs first");
+        let current = self.current.as_ref().expect("initialize() runs first");
+        let tolerance = self.params.energy_rise_tolerance;
+        let mut dt = self.dt;
+        let accepted = shrink_until_accepted(&mut dt, self.params.dt_min, step, |dt, _| {
             let mut trial: Vec<Vector3<f64>> = state
                 .positions
                 .iter()
                 .zip(&current.force)
-                .map(|(x, f)| x + f * self.dt)
+                .map(|(x, f)| x + f * dt)
                 .collect();
-            let outcome = restore_and_check(system, &mut trial, current.inverted, step)
-                .and_then(|()| Self::measure(system, &trial))
-                .and_then(|next| {
-                    let allowed = current.energy
-                        + self.params.energy_rise_tolerance * current.energy.abs().max(1.0);
-                    if next.energy.is_finite() && next.energy <= allowed {
-                        Ok(next)
-                    } else if !next.energy.is_finite() {
-                        Err(Diagnosis::NonFinite {
-                            what: "energy",
-                            step,
-                        })
-                    } else {
-                        Err(Diagnosis::EnergyRose {
-                            rise: next.energy - current.energy,
-                            step,
-                        })
-                    }
-                });
-            match outcome {
-                Ok(next) => {
-                    state.positions = trial;
-                    state.time += self.dt;
-                    self.current = Some(next);
-                    let report = self.report(rejected);
-                    if rejected == 0 {
-                        self.dt = (self.dt * 1.25).min(self.params.dt);
-                    }
-                    return Ok(report);
-                }
-                Err(problem) => {
-                    rejected += 1;
-                    self.dt *= 0.5;
-                    if self.dt < self.params.dt_min {
-                        return Err(Diagnosis::StepCollapse {
-                            dt_min: self.params.dt_min,
-                            step,
-                            last: Box::new(problem),
-                        });
-                    }
-                }
-            }
+            restore_and_check(system, &mut trial, current.inverted, step)?;
+            let next = Measured::at(system, &trial, step)?;
+            reject_energy_rise(current.energy, next.energy, tolerance, step)?;
+            Ok((trial, next))
+        });
+        self.dt = dt;
+        let ((trial, next), rejected) = accepted?;
+        let report = next.report(dt, rejected);
+        state.positions = trial;
+        state.time += dt;
+        self.current = Some(next);
+        if rejected == 0 {
+            self.dt = (dt * 1.25).min(self.params.dt);
         }
+        Ok(report)
     }
 }
 
