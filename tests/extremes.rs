@@ -140,7 +140,10 @@ fn relaxed_strained_plate(scale_x: f64, extra: &str) -> (Summary, f64) {
     let outcome = simulation.run(out.path(), |_| {}).unwrap();
     let s = outcome.summary;
     assert!(s.energy.is_finite() && s.max_force.is_finite(), "{s:?}");
-    assert!(s.max_volume_error < 1e-10, "{s:?}");
+    assert!(
+        s.observables["max_volume_error"].as_f64().unwrap() < 1e-10,
+        "{s:?}"
+    );
     assert!(s.converged || outcome.diagnosis.is_some() || s.steps == 300);
     (s, width(simulation.positions()) / before - 1.0)
 }

@@ -78,7 +78,12 @@ fn relaxed_energy_per_cell(n: usize) -> f64 {
     let out = tempfile::tempdir().unwrap();
     let outcome = simulation.run(out.path(), |_| {}).unwrap();
     assert!(outcome.summary.converged, "({n},{n}) did not converge");
-    assert!(outcome.summary.max_volume_error < 1e-10);
+    assert!(
+        outcome.summary.observables["max_volume_error"]
+            .as_f64()
+            .unwrap()
+            < 1e-10
+    );
     outcome.summary.energy / outcome.summary.cells as f64
 }
 

@@ -22,6 +22,7 @@ fn epivm_plugins_lists_exactly_the_registered_set() {
         .collect();
     found.sort();
     let mut expected: Vec<(String, String)> = [
+        ("analysis", "stability"),
         ("boundary_condition", "edge_stress"),
         ("boundary_condition", "midplane_cylinder"),
         ("boundary_condition", "midplane_sphere"),

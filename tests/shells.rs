@@ -27,7 +27,12 @@ fn relax_shell(gamma: f64, delta_gamma: f64) -> Summary {
         outcome.summary.converged,
         "ΔΓ = {delta_gamma} did not converge"
     );
-    assert!(outcome.summary.max_volume_error < 1e-10);
+    assert!(
+        outcome.summary.observables["max_volume_error"]
+            .as_f64()
+            .unwrap()
+            < 1e-10
+    );
     outcome.summary
 }
 

@@ -157,6 +157,12 @@ pub trait Constraint: Send + Sync {
     fn tolerance(&self) -> f64 {
         1e-12
     }
+
+    /// `summary.json` entries at the final state (e.g. the volume constraint's
+    /// `max_volume_error`). Default: none.
+    fn observables(&self, _config: &Configuration) -> Vec<(String, serde_json::Value)> {
+        Vec::new()
+    }
 }
 
 #[cfg(test)]

@@ -31,4 +31,10 @@ pub trait Force: Send + Sync {
         let mut scratch = vec![Vector3::zeros(); config.positions.len()];
         self.energy_and_gradient(config, &mut scratch)
     }
+
+    /// `summary.json` entries at the final state (besides its `energy_terms` entry). Default:
+    /// none.
+    fn observables(&self, _config: &Configuration) -> Vec<(String, serde_json::Value)> {
+        Vec::new()
+    }
 }

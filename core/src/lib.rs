@@ -7,6 +7,8 @@
 //!
 //! Core knows no physics of a particular model; the 3D vertex model lives in `epivm-plugins`.
 
+/// End-of-run analyses of the final state (e.g. stability).
+pub mod analysis;
 /// Boundary conditions as constraints or loads.
 pub mod boundary;
 /// Exact constraints given as sparse residual rows.
@@ -60,6 +62,7 @@ pub use inventory;
 
 /// The names a plugin author needs.
 pub mod prelude {
+    pub use crate::analysis::{Analysis, AnalysisContext, AnalysisReport};
     pub use crate::boundary::BoundaryCondition;
     pub use crate::constraint::{Constraint, ConstraintRows};
     pub use crate::error::{ConfigError, Diagnosis, EpivmError};

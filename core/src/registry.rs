@@ -3,6 +3,7 @@
 //! A plugin crate submits `Plugin<dyn Force>` (or another kind) entries; the binary must name
 //! each plugin crate (`use epivm_plugins as _;`), or the linker drops their registrations.
 
+use crate::analysis::Analysis;
 use crate::boundary::BoundaryCondition;
 use crate::constraint::Constraint;
 use crate::error::ConfigError;
@@ -29,6 +30,7 @@ inventory::collect!(Plugin<dyn Generator>);
 inventory::collect!(Plugin<dyn Solver>);
 inventory::collect!(Plugin<dyn Modifier>);
 inventory::collect!(Plugin<dyn Writer>);
+inventory::collect!(Plugin<dyn Analysis>);
 
 /// The kinds of plugins, as named in scenes and in `epivm plugins`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
@@ -41,6 +43,7 @@ pub enum PluginKind {
     Modifier,
     Solver,
     Writer,
+    Analysis,
 }
 
 impl PluginKind {
@@ -53,6 +56,7 @@ impl PluginKind {
             PluginKind::Modifier => "modifier",
             PluginKind::Solver => "solver",
             PluginKind::Writer => "writer",
+            PluginKind::Analysis => "analysis",
         }
     }
 }
@@ -92,6 +96,7 @@ registered!(dyn Generator, PluginKind::Generator);
 registered!(dyn Solver, PluginKind::Solver);
 registered!(dyn Modifier, PluginKind::Modifier);
 registered!(dyn Writer, PluginKind::Writer);
+registered!(dyn Analysis, PluginKind::Analysis);
 
 /// Finds a plugin of kind `T` by name; the error names the field and suggests the nearest name.
 pub fn find<T: Registered + ?Sized>(
@@ -149,5 +154,6 @@ pub fn all_plugins() -> Vec<PluginInfo> {
     all.extend(infos::<dyn Modifier>());
     all.extend(infos::<dyn Solver>());
     all.extend(infos::<dyn Writer>());
+    all.extend(infos::<dyn Analysis>());
     all
 }

@@ -21,6 +21,7 @@ use serde::Deserialize;
 
 use crate::error::ConfigError;
 use crate::params::Params;
+pub use crate::stability::StabilitySpec;
 
 fn empty_map() -> ron::Value {
     ron::Value::Map(ron::Map::new())
@@ -86,33 +87,6 @@ pub struct WriterSpec {
     pub params: ron::Value,
 }
 
-/// The stability analysis of the final state (the lowest eigenvalues of the constrained
-/// Hessian, `crate::stability`); runs only when a scene names it.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct StabilitySpec {
-    /// Number of lowest eigenvalues.
-    pub modes: usize,
-    /// Lanczos residual bound relative to the spectrum's scale.
-    pub tolerance: f64,
-    /// Most Lanczos vectors (one Hessian product, two gradient evaluations each).
-    pub max_iterations: usize,
-    /// Add the modes to the final VTK frame as cell vectors `mode_1`, `mode_2`, … (the mean
-    /// displacement of each cell's vertices).
-    pub write_modes: bool,
-}
-
-impl Default for StabilitySpec {
-    fn default() -> Self {
-        Self {
-            modes: 3,
-            tolerance: 1e-8,
-            max_iterations: 1500,
-            write_modes: true,
-        }
-    }
-}
-
 /// A whole run.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -135,7 +109,11 @@ pub struct Scene {
     pub solver: SolverSpec,
     #[serde(default)]
     pub writers: Vec<WriterSpec>,
-    /// Eigen-analysis of the final state (absent: none).
+    /// Analyses of the final state (`crate::analysis`), run in this order after the solver.
+    #[serde(default)]
+    pub analyses: Vec<ComponentSpec>,
+    /// Eigen-analysis of the final state (absent: none): shorthand for the `stability` analysis,
+    /// run before the ones in `analyses`.
     #[serde(default)]
     pub stability: Option<StabilitySpec>,
 }
@@ -170,17 +148,11 @@ impl Scene {
         let Some(spec) = &self.stability else {
             return Ok(());
         };
-        if spec.modes == 0 {
-            return Err(ConfigError::new("stability.modes", "must be at least 1"));
-        }
-        if !(spec.tolerance.is_finite() && spec.tolerance > 0.0) {
-            let message = format!("must be a positive number, got {}", spec.tolerance);
-            return Err(ConfigError::new("stability.tolerance", message));
-        }
-        if spec.max_iterations == 0 {
+        spec.validate(&Params::empty("stability"))?;
+        if let Some(i) = self.analyses.iter().position(|a| a.name == "stability") {
             return Err(ConfigError::new(
-                "stability.max_iterations",
-                "must be at least 1",
+                format!("analyses[{i}].name"),
+                "`stability` is already requested by the scene's `stability` field; give it once",
             ));
         }
         Ok(())
@@ -275,6 +247,21 @@ mod tests {
         assert_eq!(err.field, "stability.modes");
         let err = Scene::from_ron(&with("Some((tolerance: -1.0))"), "t").unwrap_err();
         assert_eq!(err.field, "stability.tolerance");
+    }
+
+    #[test]
+    fn the_stability_shorthand_and_a_named_stability_analysis_cannot_both_be_given() {
+        let text = MINIMAL.replace(
+            "writers:",
+            r#"stability: Some(()), analyses: [(name: "stability")], writers:"#,
+        );
+        let err = Scene::from_ron(&text, "t").unwrap_err();
+        assert_eq!(err.field, "analyses[0].name");
+        let text = MINIMAL.replace("writers:", r#"analyses: [(name: "stability")], writers:"#);
+        assert_eq!(
+            Scene::from_ron(&text, "t").unwrap().analyses[0].name,
+            "stability"
+        );
     }
 
     #[test]

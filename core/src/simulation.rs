@@ -6,35 +6,36 @@ use std::time::Instant;
 
 use nalgebra::Vector3;
 
+use crate::analysis::{Analysis, AnalysisContext};
 use crate::boundary::BoundaryCondition;
 use crate::constraint::Constraint;
 use crate::error::{ConfigError, Diagnosis, EpivmError};
 use crate::force::Force;
 use crate::generator::Generator;
-use crate::geometry::cell_volume;
-use crate::lanczos::LanczosOptions;
 use crate::mesh::{validate, MeshIndex};
-use crate::modifier::{CellValues, Modifier, StepContext};
+use crate::modifier::{CellData, Modifier, StepContext};
 use crate::params::Params;
-use crate::population::{CellPopulation, Population};
-use crate::registry;
-use crate::scene::{Scene, StabilitySpec, StoppingRule};
+use crate::population::Population;
+use crate::registry::{self, Registered};
+use crate::scene::{ComponentSpec, Scene, StoppingRule};
 use crate::solver::{Solver, SolverState, StepReport};
-use crate::stability::{lowest_modes, summary_entries};
+use crate::stability::StabilityAnalysis;
 use crate::summary::Summary;
 use crate::system::System;
 use crate::writer::{Frame, Writer};
 
-/// The per-cell property holding each cell's target volume (the only property core reads).
-pub const TARGET_VOLUME: &str = "target_volume";
-
 /// Progress of a running simulation, for progress bars.
 #[derive(Clone, Debug)]
 pub struct Progress {
+    /// Steps taken so far.
     pub step: usize,
+    /// The stopping rule's step limit.
     pub max_steps: usize,
+    /// Total energy after the last step.
     pub energy: f64,
+    /// Largest projected vertex force after the last step.
     pub max_force: f64,
+    /// The time step (or step length) the solver took last.
     pub dt: f64,
 }
 
@@ -45,20 +46,28 @@ struct ScheduledWriter {
 
 /// A fully built run, ready to go (nothing written yet).
 pub struct Simulation {
+    /// The scene this run was built from.
     pub scene: Scene,
+    /// The cells, their mesh and per-cell properties (positions synced at output steps).
     pub population: Population,
+    /// The forces and constraints the scene named, on the population's index.
     pub system: System,
+    /// Positions, time and step count the solver advances.
     pub state: SolverState,
     solver: Box<dyn Solver>,
     modifiers: Vec<Box<dyn Modifier>>,
     writers: Vec<ScheduledWriter>,
+    analyses: Vec<Box<dyn Analysis>>,
     stop: StoppingRule,
-    /// Cell arrays for the final frame from the stability analysis (its modes).
-    analysis_cell_data: crate::modifier::CellData,
+    /// Cell arrays for the final frame from the analyses (e.g. the stability modes).
+    analysis_cell_data: CellData,
+    /// The solver's inner iterations summed over the steps so far (`Summary::iterations`).
+    iterations: usize,
 }
 
 /// How a run ended.
 pub struct Outcome {
+    /// What goes to `summary.json`.
     pub summary: Summary,
     /// Set when the run stopped on a divergence.
     pub diagnosis: Option<Diagnosis>,
@@ -74,43 +83,18 @@ impl Simulation {
         )?;
         let mut population = generator.generate(scene.seed)?;
 
-        let mut modifiers = Vec::new();
-        for (i, spec) in scene.modifiers.iter().enumerate() {
-            let field = format!("modifiers[{i}]");
-            let mut modifier = registry::build::<dyn Modifier>(
-                &spec.name,
-                &spec.params(&field),
-                &format!("{field}.name"),
-            )?;
+        let mut modifiers: Vec<Box<dyn Modifier>> =
+            build_all("modifiers", named(&scene.modifiers))?;
+        for modifier in &mut modifiers {
             modifier.setup(&mut population)?;
-            modifiers.push(modifier);
         }
-
-        let mut forces: Vec<Box<dyn Force>> = Vec::new();
-        for (i, spec) in scene.forces.iter().enumerate() {
-            let field = format!("forces[{i}]");
-            forces.push(registry::build::<dyn Force>(
-                &spec.name,
-                &spec.params(&field),
-                &format!("{field}.name"),
-            )?);
-        }
-        let mut constraints: Vec<Box<dyn Constraint>> = Vec::new();
-        for (i, spec) in scene.constraints.iter().enumerate() {
-            let field = format!("constraints[{i}]");
-            constraints.push(registry::build::<dyn Constraint>(
-                &spec.name,
-                &spec.params(&field),
-                &format!("{field}.name"),
-            )?);
-        }
-        for (i, spec) in scene.boundary_conditions.iter().enumerate() {
-            let field = format!("boundary_conditions[{i}]");
-            match *registry::build::<BoundaryCondition>(
-                &spec.name,
-                &spec.params(&field),
-                &format!("{field}.name"),
-            )? {
+        let mut forces: Vec<Box<dyn Force>> = build_all("forces", named(&scene.forces))?;
+        let mut constraints: Vec<Box<dyn Constraint>> =
+            build_all("constraints", named(&scene.constraints))?;
+        let conditions: Vec<Box<BoundaryCondition>> =
+            build_all("boundary_conditions", named(&scene.boundary_conditions))?;
+        for condition in conditions {
+            match *condition {
                 BoundaryCondition::Constraint(c) => constraints.push(c),
                 BoundaryCondition::Force(f) => forces.push(f),
             }
@@ -131,19 +115,24 @@ impl Simulation {
             &Params::new(scene.solver.params.clone(), "solver.params"),
             "solver.name",
         )?;
-        let mut writers = Vec::new();
-        for (i, spec) in scene.writers.iter().enumerate() {
-            let field = format!("writers[{i}]");
-            let writer = registry::build::<dyn Writer>(
-                &spec.name,
-                &Params::new(spec.params.clone(), format!("{field}.params")),
-                &format!("{field}.name"),
-            )?;
-            writers.push(ScheduledWriter {
+        let writer_specs = scene.writers.iter().map(|w| (w.name.as_str(), &w.params));
+        let writers = build_all::<dyn Writer>("writers", writer_specs)?
+            .into_iter()
+            .zip(&scene.writers)
+            .map(|(writer, spec)| ScheduledWriter {
                 writer,
                 every: spec.every,
-            });
+            })
+            .collect();
+        // The scene's `stability` field is shorthand for the `stability` analysis, run first.
+        let mut analyses: Vec<Box<dyn Analysis>> = Vec::new();
+        if let Some(spec) = &scene.stability {
+            analyses.push(Box::new(StabilityAnalysis::new(spec.clone())));
         }
+        analyses.extend(build_all::<dyn Analysis>(
+            "analyses",
+            named(&scene.analyses),
+        )?);
         let stop = scene.solver.stop.clone();
         Ok(Self {
             scene,
@@ -157,8 +146,10 @@ impl Simulation {
             solver,
             modifiers,
             writers,
+            analyses,
             stop,
             analysis_cell_data: Vec::new(),
+            iterations: 0,
         })
     }
 
@@ -183,7 +174,7 @@ impl Simulation {
             return Ok(());
         }
         let context = self.context();
-        let extra: Vec<(String, crate::modifier::CellValues)> = self
+        let extra: CellData = self
             .modifiers
             .iter()
             .flat_map(|m| m.cell_data(&context))
@@ -208,16 +199,6 @@ impl Simulation {
         Ok(())
     }
 
-    /// Largest |V − V_target| over cells (target from `target_volume`, else the initial volume 1).
-    pub fn max_volume_error(&self) -> f64 {
-        let targets = self
-            .population
-            .property_column(TARGET_VOLUME, &self.system.index, 1.0);
-        (0..self.system.index.cell_count())
-            .map(|c| (cell_volume(&self.system.index, &self.state.positions, c) - targets[c]).abs())
-            .fold(0.0, f64::max)
-    }
-
     /// Runs to convergence, the step limit, or a divergence (reported, not returned as `Err`).
     /// I/O failures and invalid set-up are errors.
     pub fn run(
@@ -225,7 +206,6 @@ impl Simulation {
         output_dir: &Path,
         mut progress: impl FnMut(&Progress),
     ) -> Result<Outcome, EpivmError> {
-        faer::set_global_parallelism(faer::Par::Seq); // bitwise reproducible whatever the threads
         let start = Instant::now();
         std::fs::create_dir_all(output_dir).map_err(|e| EpivmError::io(output_dir, e))?;
         for w in &mut self.writers {
@@ -238,9 +218,9 @@ impl Simulation {
             Err(RunError::Diverged(d)) => Some(d),
             Err(RunError::Fatal(e)) => return Err(e),
         };
-        let stability = match (&self.scene.stability, &diagnosis) {
-            (Some(spec), None) => Some(self.analyse_stability(&spec.clone())),
-            _ => None,
+        let analysed = match diagnosis {
+            None => self.analyse(),
+            Some(_) => Vec::new(),
         };
         self.population_from_state();
         self.write_frame(true)?;
@@ -249,13 +229,9 @@ impl Simulation {
         }
         let mut summary = self.summary(&last, converged, start.elapsed().as_secs_f64());
         summary.diagnosis = diagnosis.as_ref().map(|d| d.to_string());
-        if diagnosis.is_none() {
-            let extra = self.solver.observables(&mut self.system, &self.state);
-            summary.observables.extend(extra);
-        }
-        if let Some(entries) = stability {
-            summary.observables.extend(entries);
-        }
+        let observables = self.system.observables(&self.state.positions);
+        summary.observables.extend(observables);
+        summary.observables.extend(analysed);
         let context = StepContext {
             step: self.state.step,
             time: self.state.time,
@@ -282,6 +258,7 @@ impl Simulation {
             let previous_energy = last.energy;
             *last = self.solver.step(&mut self.system, &mut self.state)?;
             self.state.step += 1;
+            self.iterations += last.iterations;
             if !last.energy.is_finite() || !last.max_force.is_finite() {
                 return Err(Diagnosis::NonFinite {
                     what: "energy or force",
@@ -319,24 +296,21 @@ impl Simulation {
         Ok(())
     }
 
-    /// The scene's stability analysis at the current state: summary entries, and the modes as
-    /// cell data for the final frame when asked for.
-    fn analyse_stability(&mut self, spec: &StabilitySpec) -> Vec<(String, serde_json::Value)> {
-        let options = LanczosOptions {
-            count: spec.modes,
-            max_iterations: spec.max_iterations,
-            tolerance: spec.tolerance,
-            seed: self.scene.seed,
-        };
-        let result = lowest_modes(&mut self.system, &self.state.positions, &options);
-        if let (Ok(stability), true) = (&result, spec.write_modes) {
-            for k in 0..stability.eigenpairs.vectors.len() {
-                let mode = stability.cell_mode(&self.system.index, k);
-                self.analysis_cell_data
-                    .push((format!("mode_{}", k + 1), CellValues::Vector(mode)));
-            }
+    /// Runs the scene's analyses on the current state: their summary entries, in order; their
+    /// cell data is kept for the final frame.
+    fn analyse(&mut self) -> Vec<(String, serde_json::Value)> {
+        let mut entries = Vec::new();
+        for analysis in &mut self.analyses {
+            let report = analysis.analyse(AnalysisContext {
+                system: &mut self.system,
+                population: &self.population,
+                positions: &self.state.positions,
+                seed: self.scene.seed,
+            });
+            entries.extend(report.summary);
+            self.analysis_cell_data.extend(report.cell_data);
         }
-        summary_entries(&result)
+        entries
     }
 
     fn population_from_state(&mut self) {
@@ -353,7 +327,6 @@ impl Simulation {
             energy: last.energy,
             energy_terms: last.energy_terms.iter().cloned().collect(),
             max_force: last.max_force,
-            max_volume_error: self.max_volume_error(),
             steps: self.state.step,
             time: self.state.time,
             converged,
@@ -361,7 +334,7 @@ impl Simulation {
             wall_seconds,
             solver: self.solver.name().to_owned(),
             gradient_evaluations: self.system.gradient_evaluations,
-            iterations: self.state.step,
+            iterations: self.iterations,
             threads: rayon::current_num_threads(),
             seed: self.scene.seed,
             epivm_version: env!("CARGO_PKG_VERSION").to_owned(),
@@ -373,6 +346,24 @@ impl Simulation {
     pub fn positions(&self) -> &[Vector3<f64>] {
         &self.state.positions
     }
+}
+
+/// Builds the plugins of kind `T` a scene lists under `field` (`forces`, `writers`, ...) from
+/// their (name, params); errors name `field[i].name` or `field[i].params`.
+fn build_all<'a, T: Registered + ?Sized>(
+    field: &str,
+    specs: impl IntoIterator<Item = (&'a str, &'a ron::Value)>,
+) -> Result<Vec<Box<T>>, ConfigError> {
+    let build = |(i, (name, params)): (usize, (&str, &ron::Value))| {
+        let params = Params::new(params.clone(), format!("{field}[{i}].params"));
+        registry::build::<T>(name, &params, &format!("{field}[{i}].name"))
+    };
+    specs.into_iter().enumerate().map(build).collect()
+}
+
+/// The (name, params) of each component spec.
+fn named(specs: &[ComponentSpec]) -> impl Iterator<Item = (&str, &ron::Value)> {
+    specs.iter().map(|s| (s.name.as_str(), &s.params))
 }
 
 enum RunError {

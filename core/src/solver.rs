@@ -25,6 +25,11 @@ pub struct StepReport {
     pub dt: f64,
     /// Attempts rejected and retried with a smaller step during this step.
     pub rejected: usize,
+    /// The solver's inner iterations in this step, by its own measure: trial steps (accepted
+    /// and rejected) for Euler-type and FIRE steps, energy trials of the line search for
+    /// L-BFGS, CG iterations (Hessian products) for Newton. Summed into `summary.json`'s
+    /// `iterations`.
+    pub iterations: usize,
 }
 
 /// A relaxation or dynamics method.
@@ -44,14 +49,4 @@ pub trait Solver: Send {
         system: &mut System,
         state: &mut SolverState,
     ) -> Result<StepReport, Diagnosis>;
-
-    /// At the end of a run: extra `summary.json` entries (e.g. Hessian eigenvalues), computed
-    /// at the final state. Default: none.
-    fn observables(
-        &mut self,
-        _system: &mut System,
-        _state: &SolverState,
-    ) -> Vec<(String, serde_json::Value)> {
-        Vec::new()
-    }
 }

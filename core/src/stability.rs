@@ -7,11 +7,16 @@
 //! keeps the in-plane ones only). The modes come back as unit vertex fields.
 
 use nalgebra::Vector3;
+use serde::Deserialize;
 
-use crate::error::Diagnosis;
+use crate::analysis::{Analysis, AnalysisContext, AnalysisReport};
+use crate::error::{ConfigError, Diagnosis};
 use crate::hessian::TangentHessian;
 use crate::lanczos::{lowest_eigenpairs, Eigenpairs, LanczosOptions};
 use crate::mesh::MeshIndex;
+use crate::modifier::CellValues;
+use crate::params::{ParamSpec, Params};
+use crate::registry::Plugin;
 use crate::system::System;
 
 type V3 = Vector3<f64>;
@@ -140,4 +145,104 @@ pub fn lowest_modes(
         gradient_evaluations: system.gradient_evaluations - before,
         max_projected_gradient,
     })
+}
+
+/// The parameters of the `stability` analysis; also the scene's `stability: Some((...))`
+/// shorthand for `analyses: [(name: "stability", params: (...))]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StabilitySpec {
+    /// Number of lowest eigenvalues.
+    pub modes: usize,
+    /// Lanczos residual bound relative to the spectrum's scale.
+    pub tolerance: f64,
+    /// Most Lanczos vectors (one Hessian product, two gradient evaluations each).
+    pub max_iterations: usize,
+    /// Add the modes to the final VTK frame as cell vectors `mode_1`, `mode_2`, … (the mean
+    /// displacement of each cell's vertices).
+    pub write_modes: bool,
+}
+
+impl Default for StabilitySpec {
+    fn default() -> Self {
+        Self {
+            modes: 3,
+            tolerance: 1e-8,
+            max_iterations: 1500,
+            write_modes: true,
+        }
+    }
+}
+
+impl StabilitySpec {
+    /// Checks ranges; errors name the field below `params` (`stability.modes`, ...).
+    pub fn validate(&self, params: &Params) -> Result<(), ConfigError> {
+        if self.modes == 0 {
+            return Err(params.error("modes", "must be at least 1"));
+        }
+        params.require_positive("tolerance", self.tolerance)?;
+        if self.max_iterations == 0 {
+            return Err(params.error("max_iterations", "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+/// The `stability` analysis: the lowest eigenpairs of P∇²L P at the final state.
+#[derive(Clone, Debug)]
+pub struct StabilityAnalysis {
+    spec: StabilitySpec,
+}
+
+impl StabilityAnalysis {
+    /// The analysis with these (validated) parameters.
+    pub fn new(spec: StabilitySpec) -> Self {
+        Self { spec }
+    }
+}
+
+impl Analysis for StabilityAnalysis {
+    fn name(&self) -> &str {
+        "stability"
+    }
+
+    fn analyse(&mut self, context: AnalysisContext) -> AnalysisReport {
+        let spec = &self.spec;
+        let options = LanczosOptions {
+            count: spec.modes,
+            max_iterations: spec.max_iterations,
+            tolerance: spec.tolerance,
+            seed: context.seed,
+        };
+        let result = lowest_modes(context.system, context.positions, &options);
+        let mut cell_data = Vec::new();
+        if let (Ok(stability), true) = (&result, spec.write_modes) {
+            for k in 0..stability.eigenpairs.vectors.len() {
+                let mode = stability.cell_mode(&context.system.index, k);
+                cell_data.push((format!("mode_{}", k + 1), CellValues::Vector(mode)));
+            }
+        }
+        AnalysisReport {
+            summary: summary_entries(&result),
+            cell_data,
+        }
+    }
+}
+
+inventory::submit! {
+    Plugin::<dyn Analysis> {
+        name: "stability",
+        description: "lowest eigenvalues of the constrained Hessian at the final state (Lanczos, rigid motions deflated); the modes as cell vectors mode_k",
+        params: &[
+            ParamSpec { name: "modes", kind: "u32", default: Some("3"), description: "number of lowest eigenvalues (at least 1)" },
+            ParamSpec { name: "tolerance", kind: "f64", default: Some("1e-8"), description: "Lanczos residual bound relative to the spectrum's scale" },
+            ParamSpec { name: "max_iterations", kind: "u32", default: Some("1500"), description: "most Lanczos vectors (each one Hessian product, two gradient evaluations)" },
+            ParamSpec { name: "write_modes", kind: "bool", default: Some("true"), description: "add the modes to the final VTK frame as cell vectors mode_1, mode_2, ..." },
+        ],
+        build: |params| {
+            let spec: StabilitySpec = params.parse()?;
+            spec.validate(params)?;
+            Ok(Box::new(StabilityAnalysis::new(spec)))
+        },
+    }
 }

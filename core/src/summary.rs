@@ -15,8 +15,6 @@ pub struct Summary {
     pub energy_terms: BTreeMap<String, f64>,
     /// Largest vertex norm of the projected force at the final state.
     pub max_force: f64,
-    /// Largest |V − V0| over cells at the final state.
-    pub max_volume_error: f64,
     pub steps: usize,
     pub time: f64,
     pub converged: bool,
@@ -26,6 +24,8 @@ pub struct Summary {
     pub wall_seconds: f64,
     pub solver: String,
     pub gradient_evaluations: usize,
+    /// The solver's inner iterations summed over all steps, by its own measure (see
+    /// `StepReport::iterations`): ≥ `steps`, larger by the rejected or line-search trials.
     pub iterations: usize,
     pub threads: usize,
     pub seed: u64,

@@ -114,6 +114,14 @@ impl System {
         }
     }
 
+    /// The forces' and constraints' own `summary.json` entries at `x`, in scene order.
+    pub fn observables(&self, x: &[V3]) -> Vec<(String, serde_json::Value)> {
+        let config = self.config(x);
+        let forces = self.forces.iter().flat_map(|f| f.observables(&config));
+        let constraints = self.constraints.iter().flat_map(|c| c.observables(&config));
+        forces.chain(constraints).collect()
+    }
+
     /// Energy alone (line searches).
     pub fn energy(&self, x: &[V3]) -> f64 {
         let config = self.config(x);

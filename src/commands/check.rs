@@ -17,14 +17,24 @@ pub fn check(args: CheckArgs) -> Result<ExitCode, EpivmError> {
     let scene = Scene::from_file(&args.scene)?;
     let name = scene.name.clone();
     let simulation = Simulation::build(scene)?;
+    // The worst constraint residual of the generated state (any constraint, not only volumes).
+    let residual = simulation
+        .system
+        .worst_residual(simulation.positions())
+        .map(|r| {
+            format!(
+                ", initial {} residual {:.1e}, removed before the first step",
+                r.constraint, r.residual
+            )
+        })
+        .unwrap_or_default();
     println!(
-        "{}: ok ({} cells, {} vertices, forces: {}, constraints: {}, initial volume error {:.1e}, removed before the first step)",
+        "{}: ok ({} cells, {} vertices, forces: {}, constraints: {}{residual})",
         name,
         simulation.system.index.cell_count(),
         simulation.system.index.vertex_count(),
         simulation.system.force_names().join(", "),
         simulation.system.constraint_names().join(", "),
-        simulation.max_volume_error(),
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -47,14 +47,24 @@ pub fn run(args: RunArgs) -> Result<ExitCode, EpivmError> {
     let summary_path = output.join("summary.json");
     epivm_writers::summary::write_summary(&summary_path, &outcome.summary)?;
     let s = &outcome.summary;
+    // The volume error is the volume constraint's observable: absent without one.
+    let volume_error = s
+        .observables
+        .get("max_volume_error")
+        .and_then(|v| v.as_f64())
+        .map(|e| format!(", max volume error {e:.1e}"))
+        .unwrap_or_default();
     println!(
-        "{}: {} after {} steps, E = {:.12}, max force {:.3e}, max volume error {:.1e}, {:.2} s -> {}",
+        "{}: {} after {} steps, E = {:.12}, max force {:.3e}{volume_error}, {:.2} s -> {}",
         s.scene,
-        if s.converged { "converged" } else { "not converged" },
+        if s.converged {
+            "converged"
+        } else {
+            "not converged"
+        },
         s.steps,
         s.energy,
         s.max_force,
-        s.max_volume_error,
         s.wall_seconds,
         output.display()
     );

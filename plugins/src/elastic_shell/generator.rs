@@ -7,12 +7,12 @@
 use epivm_core::geometry::cell_volume;
 use epivm_core::prelude::*;
 use epivm_core::rng::SplitMix64;
-use epivm_core::simulation::TARGET_VOLUME;
 use serde::Deserialize;
 
 use super::topology::edges;
 use super::{REST_LENGTH, RIGIDITY, STIFFNESS};
 use crate::generators::caspar_klug::{icosadeltahedral_points, spherical_delaunay};
+use crate::vertex_model::properties::TARGET_VOLUME;
 
 /// Largest triangulation number accepted from a scene (~10⁵ vertices).
 const MAX_SCENE_T: i64 = 10_000;
@@ -129,8 +129,8 @@ impl Generator for TriangulatedShell {
             })
             .collect();
         let cell = mesh.add_cell(faces);
-        // The enclosed volume as `target_volume`: `max_volume_error` then reports the volume
-        // change, and a `volume_constraint`, if a scene names one, keeps it.
+        // The enclosed volume as `target_volume`: a `volume_constraint`, if a scene names one,
+        // keeps it (and reports `max_volume_error`).
         let index = MeshIndex::build(&mesh);
         let volume = cell_volume(&index, &index.gather_positions(&mesh), 0);
         let mut population = Population::new(mesh);

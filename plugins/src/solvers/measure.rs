@@ -8,8 +8,11 @@ type V3 = Vector3<f64>;
 
 /// Energy, its terms and the projected force −P∇E at one constraint-satisfying state.
 pub struct Measured {
+    /// Total energy.
     pub energy: f64,
+    /// Energy of each force, by name.
     pub terms: Vec<(String, f64)>,
+    /// The projected force −P∇E per vertex.
     pub force: Vec<V3>,
     /// Whether the state already had an inverted face (then new ones are not rejected).
     pub inverted: bool,
@@ -34,7 +37,8 @@ impl Measured {
         })
     }
 
-    /// The report of a step that ended here.
+    /// The report of a step that ended here after `rejected` rejected trials (its inner
+    /// iterations: the trials, `rejected` + 1).
     pub fn report(&self, dt: f64, rejected: usize) -> StepReport {
         StepReport {
             energy: self.energy,
@@ -42,6 +46,7 @@ impl Measured {
             max_force: max_norm(&self.force),
             dt,
             rejected,
+            iterations: rejected + 1,
         }
     }
 }

@@ -8,13 +8,13 @@ pub mod fire;
 pub mod lbfgs;
 /// The accepted state the minimisers keep, and vector-field dot products.
 pub mod measure;
-/// Trust-region Newton–Krylov on the constraint manifold, with the lowest Hessian eigenvalues.
+/// Trust-region Newton–Krylov on the constraint manifold (Steihaug CG on Hessian products).
 pub mod newton;
 /// Forward Euler on dx/dt = projected force (the paper's method), with step rejection.
 pub mod overdamped_euler;
 /// Steihaug–Toint truncated CG for the trust-region subproblem.
 pub mod steihaug;
-/// Checks shared by solvers: is a trial state acceptable?
+/// Checks shared by solvers (is a trial state acceptable?) and their step-rejection loop.
 pub mod step_check;
 /// Test scenes and a volume-checking relaxation loop shared by the solver tests.
 #[cfg(test)]

@@ -8,35 +8,42 @@
 //! is accepted when ρ ≥ `accept_ratio` and Δ shrinks (ρ < ¼) or grows (ρ > ¾ at the boundary).
 //! Once the predicted decrease is at round-off level, a step is accepted when it lowers the
 //! projected force. CG stops at ‖Hp + g‖ ≤ min(`forcing`, √‖g‖)‖g‖ (superlinear near the end).
-//! At the end the `modes` lowest eigenvalues of H (rigid motions deflated) go to the summary.
+//! The lowest eigenvalues of H at the end are the scene's `stability` analysis, not the solver's
+//! (`modes` is kept only to say so). `iterations` in the summary counts the CG iterations.
 
 use epivm_core::geometry::quality::first_inverted_face;
 use epivm_core::hessian::TangentHessian;
-use epivm_core::lanczos::LanczosOptions;
 use epivm_core::prelude::*;
-use epivm_core::stability::lowest_modes;
 use serde::Deserialize;
 
 use super::measure::{dot, require_below};
 use super::steihaug::{truncated_cg, Exit};
-use super::step_check::restore_and_check;
+use super::step_check::restored_energy;
 
 type V3 = Vector3<f64>;
 
+/// Parameters of `newton` (see the registration for their meaning).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NewtonParams {
+    /// Initial trust-region radius.
     pub initial_radius: f64,
+    /// Largest trust-region radius.
     pub max_radius: f64,
+    /// Largest vertex displacement of one step.
     pub max_step: f64,
+    /// CG iterations per trial step.
     pub max_cg_iterations: usize,
+    /// CG forcing term: relative residual at which CG stops.
     pub forcing: f64,
+    /// Smallest actual/predicted decrease accepted.
     pub accept_ratio: f64,
+    /// Rejected trials in one step before the run stops.
     pub max_rejections: usize,
+    /// Energy change relative to max(|E|, 1) treated as round-off.
     pub energy_noise: f64,
+    /// Only 0 (the default): eigenvalues are the scene's `stability` analysis now.
     pub modes: usize,
-    pub mode_tolerance: f64,
-    pub max_lanczos_iterations: usize,
 }
 
 impl Default for NewtonParams {
@@ -50,9 +57,7 @@ impl Default for NewtonParams {
             accept_ratio: 1e-3,
             max_rejections: 30,
             energy_noise: 1e-13,
-            modes: 3,
-            mode_tolerance: 1e-8,
-            max_lanczos_iterations: 1500,
+            modes: 0,
         }
     }
 }
@@ -81,9 +86,12 @@ impl NewtonParams {
             return Err(params.error("max_rejections", "must be at least 1"));
         }
         params.require_non_negative("energy_noise", self.energy_noise)?;
-        params.require_positive("mode_tolerance", self.mode_tolerance)?;
-        if self.max_lanczos_iterations == 0 {
-            return Err(params.error("max_lanczos_iterations", "must be at least 1"));
+        if self.modes > 0 {
+            let message = format!(
+                "newton no longer computes eigenvalues; ask the scene for them: stability: Some((modes: {}))",
+                self.modes
+            );
+            return Err(params.error("modes", message));
         }
         Ok(())
     }
@@ -103,6 +111,7 @@ pub struct Newton {
 }
 
 impl Newton {
+    /// A solver starting at the radius `params.initial_radius`.
     pub fn new(params: NewtonParams) -> Self {
         Self {
             radius: params.initial_radius,
@@ -111,13 +120,15 @@ impl Newton {
         }
     }
 
-    fn report(hessian: &TangentHessian, dt: f64, rejected: usize) -> StepReport {
+    /// The report of a state; `iterations` counts the CG iterations of the step.
+    fn report(hessian: &TangentHessian, dt: f64, rejected: usize, iterations: usize) -> StepReport {
         StepReport {
             energy: hessian.energy(),
             energy_terms: hessian.energy_terms().to_vec(),
             max_force: max_norm(hessian.gradient()),
             dt,
             rejected,
+            iterations,
         }
     }
 
@@ -146,7 +157,7 @@ impl Solver for Newton {
         state: &mut SolverState,
     ) -> Result<StepReport, Diagnosis> {
         let current = Self::measure(system, &state.positions, state.step)?;
-        let report = Self::report(&current.hessian, 0.0, 0);
+        let report = Self::report(&current.hessian, 0.0, 0, 0);
         self.current = Some(current);
         Ok(report)
     }
@@ -168,6 +179,7 @@ impl Solver for Newton {
             what: "Newton step",
             step,
         };
+        let mut cg_iterations = 0;
         for rejected in 0..p.max_rejections {
             let hessian = &mut current.hessian;
             let model = truncated_cg(
@@ -177,6 +189,7 @@ impl Solver for Newton {
                 tolerance,
                 p.max_cg_iterations,
             );
+            cg_iterations += model.iterations;
             let mut direction = model.step;
             let mut predicted = -model.model_change;
             // Cap the largest vertex move: m(sp) = s gᵀp + ½ s² pᵀHp.
@@ -195,19 +208,7 @@ impl Solver for Newton {
                 .zip(&direction)
                 .map(|(x, d)| x + d)
                 .collect();
-            let checked =
-                restore_and_check(system, &mut trial, current.inverted, step).and_then(|()| {
-                    let e = system.energy(&trial);
-                    if e.is_finite() {
-                        Ok(e)
-                    } else {
-                        Err(Diagnosis::NonFinite {
-                            what: "energy",
-                            step,
-                        })
-                    }
-                });
-            let trial_energy = match checked {
+            let trial_energy = match restored_energy(system, &mut trial, current.inverted, step) {
                 Ok(e) => e,
                 Err(problem) => {
                     last = problem;
@@ -248,7 +249,7 @@ impl Solver for Newton {
                 self.radius = 0.25 * length.max(f64::MIN_POSITIVE);
                 continue;
             }
-            let report = Self::report(&next.hessian, length, rejected);
+            let report = Self::report(&next.hessian, length, rejected, cg_iterations);
             state.positions = trial;
             state.time += 1.0;
             self.current = Some(next);
@@ -260,29 +261,12 @@ impl Solver for Newton {
             last: Box::new(last),
         })
     }
-
-    fn observables(
-        &mut self,
-        system: &mut System,
-        state: &SolverState,
-    ) -> Vec<(String, serde_json::Value)> {
-        if self.params.modes == 0 {
-            return Vec::new();
-        }
-        let options = LanczosOptions {
-            count: self.params.modes,
-            max_iterations: self.params.max_lanczos_iterations,
-            tolerance: self.params.mode_tolerance,
-            seed: 1,
-        };
-        epivm_core::stability::summary_entries(&lowest_modes(system, &state.positions, &options))
-    }
 }
 
 inventory::submit! {
     Plugin::<dyn Solver> {
         name: "newton",
-        description: "trust-region Newton-Krylov on the constraint manifold (Steihaug CG on finite-difference Hessian products, escapes saddles); reports the lowest Hessian eigenvalues",
+        description: "trust-region Newton-Krylov on the constraint manifold (Steihaug CG on finite-difference Hessian products, escapes saddles)",
         params: &[
             ParamSpec { name: "initial_radius", kind: "f64", default: Some("1.0"), description: "initial trust-region radius (2-norm of the step over all vertices)" },
             ParamSpec { name: "max_radius", kind: "f64", default: Some("100.0"), description: "largest trust-region radius" },
@@ -292,9 +276,7 @@ inventory::submit! {
             ParamSpec { name: "accept_ratio", kind: "f64", default: Some("1e-3"), description: "smallest actual/predicted decrease accepted (in (0, 0.25))" },
             ParamSpec { name: "max_rejections", kind: "u32", default: Some("30"), description: "rejected trials in one step before the run stops" },
             ParamSpec { name: "energy_noise", kind: "f64", default: Some("1e-13"), description: "energy change, relative to max(|E|, 1), treated as round-off" },
-            ParamSpec { name: "modes", kind: "u32", default: Some("3"), description: "lowest constrained-Hessian eigenvalues reported at the end (0: none)" },
-            ParamSpec { name: "mode_tolerance", kind: "f64", default: Some("1e-8"), description: "Lanczos residual bound relative to the spectrum's scale" },
-            ParamSpec { name: "max_lanczos_iterations", kind: "u32", default: Some("1500"), description: "most Lanczos vectors (each one Hessian product)" },
+            ParamSpec { name: "modes", kind: "u32", default: Some("0"), description: "only 0: the lowest Hessian eigenvalues are the scene's `stability` analysis (stability: Some((modes: 3)))" },
         ],
         build: |params| {
             let p: NewtonParams = params.parse()?;
@@ -359,9 +341,6 @@ mod tests {
             bad(|p| p.max_rejections = 0),
             "solver.params.max_rejections"
         );
-        assert_eq!(
-            bad(|p| p.mode_tolerance = 0.0),
-            "solver.params.mode_tolerance"
-        );
+        assert_eq!(bad(|p| p.modes = 3), "solver.params.modes");
     }
 }

@@ -6,5 +6,5 @@ pub const GAMMA_APICAL: &str = "gamma_apical";
 pub const GAMMA_BASAL: &str = "gamma_basal";
 /// Lateral surface tension Γl (1 in reduced units).
 pub const GAMMA_LATERAL: &str = "gamma_lateral";
-/// Target volume (1 in reduced units); core reads the same name.
-pub const TARGET_VOLUME: &str = epivm_core::simulation::TARGET_VOLUME;
+/// Target volume (1 in reduced units), kept exactly by `volume_constraint`.
+pub const TARGET_VOLUME: &str = "target_volume";

@@ -4,7 +4,7 @@
 //! the subspace orthogonal to all ∇V_c (sparse SPD Gram system, cells × cells, solved by sparse
 //! Cholesky) and removes volume drift by Newton steps along the gradients (paper, supplement IV).
 
-use epivm_core::geometry::cell_volume_with_gradient;
+use epivm_core::geometry::{cell_volume, cell_volume_with_gradient};
 use epivm_core::prelude::*;
 use serde::Deserialize;
 
@@ -75,6 +75,12 @@ impl Constraint for VolumeConstraint {
     fn tolerance(&self) -> f64 {
         self.tolerance
     }
+
+    /// `max_volume_error`: the largest |V − V_target| over cells (a `summary.json` contract).
+    fn observables(&self, config: &Configuration) -> Vec<(String, serde_json::Value)> {
+        let error = self.max_volume_error(config.index, config.positions);
+        vec![("max_volume_error".into(), error.into())]
+    }
 }
 
 inventory::submit! {
@@ -93,6 +99,13 @@ inventory::submit! {
 use epivm_core::inventory;
 
 impl VolumeConstraint {
+    /// The largest |V − V_target| over cells (targets read by `setup`).
+    pub fn max_volume_error(&self, index: &MeshIndex, positions: &[Vector3<f64>]) -> f64 {
+        (0..index.cell_count())
+            .map(|c| (cell_volume(index, positions, c) - self.targets[c]).abs())
+            .fold(0.0, f64::max)
+    }
+
     /// A constraint with the default tolerance (what the registry builds from empty params).
     pub fn with_default_tolerance() -> Self {
         Self {
