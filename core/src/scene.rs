@@ -31,12 +31,15 @@ fn empty_map() -> ron::Value {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ComponentSpec {
+    /// The registered plugin name.
     pub name: String,
+    /// The plugin's parameters as written (parsed by the plugin; absent: all defaults).
     #[serde(default = "empty_map")]
     pub params: ron::Value,
 }
 
 impl ComponentSpec {
+    /// The parameters, with `field` (e.g. `forces[0]`) as the path errors name.
     pub fn params(&self, field: &str) -> Params {
         Params::new(self.params.clone(), format!("{field}.params"))
     }
@@ -68,9 +71,12 @@ impl Default for StoppingRule {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSpec {
+    /// The registered solver name.
     pub name: String,
+    /// The solver's parameters as written.
     #[serde(default = "empty_map")]
     pub params: ron::Value,
+    /// When the run stops.
     #[serde(default)]
     pub stop: StoppingRule,
 }
@@ -79,10 +85,12 @@ pub struct SolverSpec {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WriterSpec {
+    /// The registered writer name.
     pub name: String,
     /// Write every `every` steps (0: only the first and the final state).
     #[serde(default)]
     pub every: usize,
+    /// The writer's parameters as written.
     #[serde(default = "empty_map")]
     pub params: ron::Value,
 }
@@ -91,22 +99,31 @@ pub struct WriterSpec {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
+    /// The run's name (`summary.json`'s `scene`).
     pub name: String,
+    /// Seed of every random choice (generator noise, Lanczos start vectors).
     #[serde(default)]
     pub seed: u64,
     /// Output folder, relative to the working directory.
     #[serde(default = "default_output")]
     pub output: PathBuf,
+    /// The generator of the initial population.
     pub generator: ComponentSpec,
+    /// Forces (at least one, counting boundary loads).
     #[serde(default)]
     pub forces: Vec<ComponentSpec>,
+    /// Exact constraints, enforced by projection.
     #[serde(default)]
     pub constraints: Vec<ComponentSpec>,
+    /// Boundary conditions: each becomes a constraint or a force.
     #[serde(default)]
     pub boundary_conditions: Vec<ComponentSpec>,
+    /// Hooks at set-up, after each step and at the end, in this order.
     #[serde(default)]
     pub modifiers: Vec<ComponentSpec>,
+    /// The solver and its stopping rule.
     pub solver: SolverSpec,
+    /// Output formats and cadences.
     #[serde(default)]
     pub writers: Vec<WriterSpec>,
     /// Analyses of the final state (`crate::analysis`), run in this order after the solver.

@@ -8,16 +8,20 @@ use crate::system::System;
 /// The evolving state a solver works on.
 #[derive(Clone, Debug)]
 pub struct SolverState {
+    /// Vertex positions in index order.
     pub positions: Vec<Vector3<f64>>,
     /// Simulated time (for overdamped dynamics); iteration count for pure minimisers.
     pub time: f64,
+    /// Accepted steps so far.
     pub step: usize,
 }
 
 /// What one step achieved, measured at the state after the step.
 #[derive(Clone, Debug, Default)]
 pub struct StepReport {
+    /// Total energy.
     pub energy: f64,
+    /// Energy of each force, by name.
     pub energy_terms: Vec<(String, f64)>,
     /// Largest vertex norm of the projected force.
     pub max_force: f64,
@@ -34,6 +38,7 @@ pub struct StepReport {
 
 /// A relaxation or dynamics method.
 pub trait Solver: Send {
+    /// The registered plugin name (`summary.json`'s `solver`).
     fn name(&self) -> &str;
 
     /// Evaluates the initial state (after the constraints were restored).
