@@ -18,49 +18,11 @@ use rayon::prelude::*;
 
 type V3 = Vector3<f64>;
 
-/// Per-item contributions: a scalar and gradient entries (vertex, value).
-pub struct Contribution {
-    pub value: f64,
-    pub gradient: Vec<(u32, Vector3<f64>)>,
-}
-
 /// Below this many items, parallel overhead exceeds the work.
 const PARALLEL_THRESHOLD: usize = 256;
 
 /// Items (or vertices) per parallel task: fixed, so the partition never depends on the threads.
 pub const CHUNK: usize = 256;
-
-/// Evaluates `f` for every item (in parallel), then sums the values and scatters the gradients
-/// into `gradient` in item order. Returns the summed value. (Allocates per item: prefer
-/// [`Scatter`] on a fixed topology.)
-pub fn accumulate(
-    items: usize,
-    gradient: &mut [Vector3<f64>],
-    f: impl Fn(usize) -> Contribution + Sync + Send,
-) -> f64 {
-    let contributions: Vec<Contribution> = map_ordered(items, f);
-    let mut total = 0.0;
-    for c in &contributions {
-        total += c.value;
-        for (v, g) in &c.gradient {
-            gradient[*v as usize] += g;
-        }
-    }
-    total
-}
-
-/// Maps items in parallel, preserving order.
-pub fn map_ordered<T: Send>(items: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
-    if items >= PARALLEL_THRESHOLD {
-        (0..items)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(f)
-            .collect()
-    } else {
-        (0..items).map(f).collect()
-    }
-}
 
 /// The values and gradient entries of one chunk of consecutive items.
 pub struct Chunk {
@@ -297,11 +259,10 @@ mod tests {
     }
 
     #[test]
-    fn ordered_sums_and_maps_keep_item_order() {
+    fn ordered_sums_and_chunks_keep_item_order() {
         let f = |i: usize| ((i * 37) % 101) as f64 * 1e-3 + 1.0 / (i + 1) as f64;
         let serial: f64 = (0..1000).map(f).sum();
         assert_eq!(sum_ordered(1000, |i, _| f(i)).to_bits(), serial.to_bits());
-        assert_eq!(map_ordered(1000, |i| i * 2)[999], 1998);
         let offsets: Vec<usize> = (0..=600).map(|i| i * 2).collect();
         let chunks = fill_chunks(&offsets, |i, _, out| {
             out[1] = V3::repeat(i as f64);

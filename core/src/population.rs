@@ -16,79 +16,56 @@ pub struct CellProperties {
 }
 
 impl CellProperties {
+    /// Sets property `name` of `cell` (creating the column if new).
     pub fn set(&mut self, name: &str, cell: CellHandle, value: f64) {
         self.columns
             .entry(name.to_owned())
             .or_default()
             .insert(cell, value);
     }
+    /// Property `name` of `cell`, if set.
     pub fn get(&self, name: &str, cell: CellHandle) -> Option<f64> {
         self.columns.get(name)?.get(cell).copied()
     }
+    /// The property names, sorted.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.columns.keys().map(String::as_str)
     }
+    /// Whether any cell has property `name`.
     pub fn contains(&self, name: &str) -> bool {
         self.columns.contains_key(name)
     }
 }
 
-/// What a population offers to forces, modifiers and writers.
-pub trait CellPopulation {
-    fn mesh(&self) -> &Mesh;
-    fn mesh_mut(&mut self) -> &mut Mesh;
-    fn properties(&self) -> &CellProperties;
-    fn properties_mut(&mut self) -> &mut CellProperties;
-
-    fn cell_count(&self) -> usize {
-        self.mesh().cell_count()
-    }
-
-    /// A property as a dense column in index order; cells without a value get `default`.
-    fn property_column(&self, name: &str, index: &MeshIndex, default: f64) -> Vec<f64> {
-        index
-            .cell_handles
-            .iter()
-            .map(|&c| self.properties().get(name, c).unwrap_or(default))
-            .collect()
-    }
-
-    /// Sets the same value of a property on every cell.
-    fn set_property_everywhere(&mut self, name: &str, value: f64) {
-        let cells: Vec<CellHandle> = self.mesh().cells().map(|(c, _)| c).collect();
-        for c in cells {
-            self.properties_mut().set(name, c, value);
-        }
-    }
-}
-
-/// A monolayer of polyhedral cells.
+/// The cells of a run: their mesh and named per-cell properties.
 #[derive(Clone, Debug, Default)]
 pub struct Population {
+    /// The cells, faces and vertices.
     pub mesh: Mesh,
+    /// Per-cell scalars keyed by cell handle.
     pub properties: CellProperties,
 }
 
 impl Population {
+    /// A population of `mesh` with no properties yet.
     pub fn new(mesh: Mesh) -> Self {
         Self {
             mesh,
             properties: CellProperties::default(),
         }
     }
-}
 
-impl CellPopulation for Population {
-    fn mesh(&self) -> &Mesh {
-        &self.mesh
+    /// Number of cells.
+    pub fn cell_count(&self) -> usize {
+        self.mesh.cell_count()
     }
-    fn mesh_mut(&mut self) -> &mut Mesh {
-        &mut self.mesh
-    }
-    fn properties(&self) -> &CellProperties {
-        &self.properties
-    }
-    fn properties_mut(&mut self) -> &mut CellProperties {
-        &mut self.properties
+
+    /// A property as a dense column in index order; cells without a value get `default`.
+    pub fn property_column(&self, name: &str, index: &MeshIndex, default: f64) -> Vec<f64> {
+        index
+            .cell_handles
+            .iter()
+            .map(|&c| self.properties.get(name, c).unwrap_or(default))
+            .collect()
     }
 }

@@ -1,17 +1,18 @@
 //! The cell-neighbour graph: cells are nodes, cells sharing a lateral face are joined.
 
 use petgraph::graph::{NodeIndex, UnGraph};
-use petgraph::visit::Bfs;
 
 use super::index::{MeshIndex, NO_CELL};
 use super::storage::FaceKind;
 
 /// Undirected graph of cells (node i = dense cell i) joined across shared lateral faces.
 pub struct NeighbourGraph {
+    /// Node i is dense cell i.
     pub graph: UnGraph<(), ()>,
 }
 
 impl NeighbourGraph {
+    /// The graph of the cells of `index` (one edge per shared lateral face).
     pub fn build(index: &MeshIndex) -> Self {
         let mut graph = UnGraph::with_capacity(index.cell_count(), index.face_count());
         for _ in 0..index.cell_count() {
@@ -61,25 +62,6 @@ impl NeighbourGraph {
         }
         distance
     }
-
-    /// Cells at graph distance exactly `d` from `cell` (the d-th ring), sorted.
-    pub fn ring(&self, cell: usize, d: usize) -> Vec<usize> {
-        let distance = self.distances_from(&[cell]);
-        (0..distance.len()).filter(|&c| distance[c] == d).collect()
-    }
-
-    /// Number of cells reachable from cell 0 (equals the cell count for a connected tissue).
-    pub fn connected_size(&self) -> usize {
-        if self.graph.node_count() == 0 {
-            return 0;
-        }
-        let mut bfs = Bfs::new(&self.graph, NodeIndex::new(0));
-        let mut count = 0;
-        while bfs.next(&self.graph).is_some() {
-            count += 1;
-        }
-        count
-    }
 }
 
 /// Number of lateral faces (sides) of each cell.
@@ -94,12 +76,13 @@ pub fn cell_sides(index: &MeshIndex) -> Vec<usize> {
         .collect()
 }
 
-/// Topological defects of a hexagonal tissue: cells whose number of neighbours is not 6.
-pub fn defect_cells(index: &MeshIndex) -> Vec<usize> {
+/// Topological defects relative to a regular coordination: the cells whose number of sides
+/// (lateral faces) is not `regular_sides` (6 for a hexagonal tissue, 4 for a square one).
+pub fn defect_cells(index: &MeshIndex, regular_sides: usize) -> Vec<usize> {
     cell_sides(index)
         .iter()
         .enumerate()
-        .filter(|(_, &s)| s != 6)
+        .filter(|(_, &s)| s != regular_sides)
         .map(|(c, _)| c)
         .collect()
 }

@@ -7,7 +7,7 @@ use epivm_core::mesh::defect_cells;
 use epivm_core::prelude::*;
 use serde::Deserialize;
 
-use crate::vertex_model::properties::{GAMMA_APICAL, GAMMA_BASAL};
+use crate::vertex_model::properties::{GAMMA_APICAL, GAMMA_BASAL, HEXAGONAL_SIDES};
 
 /// Per-cell flag (1 for patterned cells, 0 otherwise).
 pub const PATTERNED: &str = "patterned";
@@ -34,7 +34,7 @@ impl Modifier for DefectPatterning {
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
         let index = MeshIndex::build(&population.mesh);
         let graph = NeighbourGraph::build(&index);
-        let distance = graph.distances_from(&defect_cells(&index));
+        let distance = graph.distances_from(&defect_cells(&index, HEXAGONAL_SIDES));
         for (c, &handle) in index.cell_handles.iter().enumerate() {
             let patterned = distance[c] <= self.ring_depth;
             let p = &mut population.properties;

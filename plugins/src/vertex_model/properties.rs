@@ -8,3 +8,7 @@ pub const GAMMA_BASAL: &str = "gamma_basal";
 pub const GAMMA_LATERAL: &str = "gamma_lateral";
 /// Target volume (1 in reduced units), kept exactly by `volume_constraint`.
 pub const TARGET_VOLUME: &str = "target_volume";
+
+/// Sides of a regular cell of the hexagonal tissues the vertex model builds (plates and
+/// Caspar–Klug shells): cells with another number are its topological defects.
+pub const HEXAGONAL_SIDES: usize = 6;

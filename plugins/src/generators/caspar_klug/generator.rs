@@ -176,12 +176,27 @@ mod tests {
     }
 
     #[test]
+    fn defects_are_relative_to_the_regular_coordination_given() {
+        // (2, 0): T = 4, 10T + 2 = 42 cells, 12 pentagons and 30 hexagons.
+        let population = shell(2, 0).generate(0).unwrap();
+        let index = MeshIndex::build(&population.mesh);
+        let sides = epivm_core::mesh::cell_sides(&index);
+        let pentagons = epivm_core::mesh::defect_cells(&index, 6);
+        assert_eq!(pentagons.len(), 12);
+        assert!(pentagons.iter().all(|&c| sides[c] == 5));
+        // Relative to five-fold coordination the hexagons are the defects.
+        let hexagons = epivm_core::mesh::defect_cells(&index, 5);
+        assert_eq!(hexagons.len(), 30);
+        assert!(hexagons.iter().all(|&c| sides[c] == 6));
+    }
+
+    #[test]
     fn pentagon_centres_of_the_generated_mesh_form_a_regular_icosahedron() {
         for (h, k) in [(2, 0), (3, 1), (5, 0), (4, 3)] {
             let population = shell(h, k).generate(0).unwrap();
             let index = MeshIndex::build(&population.mesh);
             let x = index.gather_positions(&population.mesh);
-            let pentagons: Vec<Vector3<f64>> = epivm_core::mesh::defect_cells(&index)
+            let pentagons: Vec<Vector3<f64>> = epivm_core::mesh::defect_cells(&index, 6)
                 .into_iter()
                 .map(|c| cell_centre_of_mass(&index, &x, c))
                 .collect();
