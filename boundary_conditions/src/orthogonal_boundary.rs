@@ -144,7 +144,7 @@ impl Constraint for OrthogonalBoundary {
                 }
             })
             .collect();
-        if let Some(e) = self.edges.iter().find(|e| e.basal == u32::MAX) {
+        if let Some(e) = self.edges.iter().find(|e| e.basal == NO_TWIN) {
             return Err(ConfigError::new(
                 "boundary_conditions.orthogonal_boundary",
                 format!("boundary vertex {} has no basal twin", e.apical),

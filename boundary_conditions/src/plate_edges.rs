@@ -84,7 +84,7 @@ struct BoundaryFace {
 pub fn lateral_edges(index: &MeshIndex) -> Vec<LateralEdge> {
     (0..index.vertex_count() as u32)
         .filter(|&v| index.vertex_side[v as usize] == Side::Apical)
-        .filter(|&v| index.vertex_twin[v as usize] != u32::MAX)
+        .filter(|&v| index.vertex_twin[v as usize] != NO_TWIN)
         .map(|v| LateralEdge {
             apical: v,
             basal: index.vertex_twin[v as usize],
@@ -119,7 +119,7 @@ fn boundary_faces(index: &MeshIndex, x: &[V3]) -> Result<Vec<BoundaryFace>, Stri
         if apical.len() != 2
             || apical
                 .iter()
-                .any(|&v| index.vertex_twin[v as usize] == u32::MAX)
+                .any(|&v| index.vertex_twin[v as usize] == NO_TWIN)
         {
             return Err(format!(
                 "boundary face {f} is not a quad between two lateral edges"

@@ -70,11 +70,11 @@ pub mod prelude {
     pub use crate::generator::Generator;
     pub use crate::mesh::{
         CellHandle, FaceHandle, FaceKind, Mesh, MeshIndex, NeighbourGraph, OrientedFace, Side,
-        VertexHandle,
+        VertexHandle, NO_CELL, NO_TWIN,
     };
     pub use crate::modifier::{CellData, CellValues, Modifier, StepContext};
     pub use crate::params::{ParamSpec, Params};
-    pub use crate::population::{CellPopulation, CellProperties, Population};
+    pub use crate::population::{CellProperties, Population};
     pub use crate::registry::Plugin;
     pub use crate::solver::{Solver, SolverState, StepReport};
     pub use crate::summary::Summary;

@@ -4,7 +4,8 @@
 //! cell without both), every per-cell property of the
 //! population (e.g. `gamma_apical`, `gamma_basal`) and the arrays modifiers offer.
 
-use epivm_core::geometry::{area, cell_volume, centroid};
+use epivm_core::geometry::{cell_heights, cell_volume, sheet_measure};
+use epivm_core::mesh::cell_sides;
 use epivm_core::prelude::*;
 
 use crate::polyhedra::{CellArray, PolyhedralFrame};
@@ -27,48 +28,16 @@ pub fn polyhedral_frame(frame: &Frame) -> PolyhedralFrame {
                 .collect()
         })
         .collect();
-    // Total area and area-weighted centroid of a cell's faces of one kind (a monolayer cell has
-    // one apical and one basal face; a closed surface stored as one cell has many apical ones).
-    let mut points = Vec::with_capacity(8);
-    let mut face_measure = |c: usize, kind: FaceKind| -> Option<(f64, Vector3<f64>)> {
-        let mut total = 0.0;
-        let mut weighted = Vector3::zeros();
-        for (f, _) in index
-            .cell_faces(c)
-            .filter(|&(f, _)| index.face_kind[f] == kind)
-        {
-            index.face_points(f, x, &mut points);
-            let a = area(&points);
-            total += a;
-            weighted += centroid(&points) * a;
-        }
-        (total > 0.0).then(|| (total, weighted / total))
-    };
     let n = index.cell_count();
-    let (mut apical, mut basal, mut height) = (
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-    );
-    for c in 0..n {
-        let a = face_measure(c, FaceKind::Apical);
-        let b = face_measure(c, FaceKind::Basal);
-        apical.push(a.map_or(0.0, |(area, _)| area));
-        basal.push(b.map_or(0.0, |(area, _)| area));
-        // Height needs both sides; 0 for a cell without a basal (or apical) face.
-        height.push(match (a, b) {
-            (Some((_, ca)), Some((_, cb))) => (ca - cb).norm(),
-            _ => 0.0,
-        });
-    }
-    let sides = (0..n)
-        .map(|c| {
-            index
-                .cell_faces(c)
-                .filter(|&(f, _)| index.face_kind[f] == FaceKind::Lateral)
-                .count() as i32
-        })
-        .collect();
+    let mut points = Vec::with_capacity(8);
+    let mut sheet_area = |kind| -> Vec<f64> {
+        (0..n)
+            .map(|c| sheet_measure(index, x, c, kind, &mut points).map_or(0.0, |m| m.area))
+            .collect()
+    };
+    let (apical, basal) = (sheet_area(FaceKind::Apical), sheet_area(FaceKind::Basal));
+    let height = cell_heights(index, x);
+    let sides = cell_sides(index).into_iter().map(|s| s as i32).collect();
     let mut cell_data = vec![
         (
             "cell_id".to_owned(),

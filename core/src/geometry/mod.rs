@@ -4,8 +4,11 @@
 pub mod face;
 /// Inverted-face detection.
 pub mod quality;
+/// Apical and basal areas, centroids and cell heights.
+pub mod sheets;
 /// Cell volume, its gradient and cell centres.
 pub mod volume;
 
 pub use face::{area, area_with_gradient, centroid, unit_normal, vector_area};
+pub use sheets::{cell_heights, sheet_measure, SheetMeasure};
 pub use volume::{cell_centre_of_mass, cell_vertex_mean, cell_volume, cell_volume_with_gradient};

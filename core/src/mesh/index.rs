@@ -12,6 +12,8 @@ use super::storage::{FaceKind, Mesh, Side};
 
 /// Marker for "no cell" in [`MeshIndex::face_cells`].
 pub const NO_CELL: u32 = u32::MAX;
+/// Marker for "no twin" in [`MeshIndex::vertex_twin`] (a vertex of a surface, not a monolayer).
+pub const NO_TWIN: u32 = u32::MAX;
 
 /// Dense topology of a [`Mesh`].
 #[derive(Clone, Debug, Default)]
@@ -19,7 +21,7 @@ pub struct MeshIndex {
     pub topology_version: u64,
     pub vertex_handles: Vec<VertexHandle>,
     pub vertex_side: Vec<Side>,
-    /// Dense index of the apical/basal twin of each vertex (`u32::MAX` if unpaired).
+    /// Dense index of the apical/basal twin of each vertex ([`NO_TWIN`] if unpaired).
     pub vertex_twin: Vec<u32>,
     pub face_handles: Vec<FaceHandle>,
     pub face_kind: Vec<FaceKind>,
@@ -56,7 +58,7 @@ impl MeshIndex {
             .map(|(_, v)| {
                 v.twin
                     .and_then(|t| index.vertex_of.get(t).copied())
-                    .unwrap_or(u32::MAX)
+                    .unwrap_or(NO_TWIN)
             })
             .collect();
 

@@ -12,7 +12,7 @@ pub mod storage;
 pub mod validity;
 
 pub use handles::{CellHandle, FaceHandle, VertexHandle};
-pub use index::MeshIndex;
+pub use index::{MeshIndex, NO_CELL, NO_TWIN};
 pub use neighbours::{cell_sides, defect_cells, NeighbourGraph};
 pub use storage::{Cell, Face, FaceKind, Mesh, OrientedFace, Side, Vertex};
 pub use validity::{validate, ValidityError};

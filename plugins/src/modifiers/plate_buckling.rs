@@ -65,7 +65,7 @@ fn apical_nodes(index: &MeshIndex, c: usize) -> Vec<(usize, usize)> {
         .face_vertices(f)
         .iter()
         .map(|&v| (v as usize, index.vertex_twin[v as usize]))
-        .filter(|&(_, t)| t != u32::MAX)
+        .filter(|&(_, t)| t != NO_TWIN)
         .map(|(v, t)| (v, t as usize))
         .collect()
 }
@@ -86,7 +86,7 @@ fn outermost(index: &MeshIndex, x: &[V3]) -> Vec<(usize, usize)> {
         }
         let vertices = index.face_vertices(f);
         let centre = vertices.iter().map(|&v| x[v as usize]).sum::<V3>() / vertices.len() as f64;
-        let Some(&cell) = index.face_cells[f].iter().find(|&&c| c != u32::MAX) else {
+        let Some(&cell) = index.face_cells[f].iter().find(|&&c| c != NO_CELL) else {
             continue;
         };
         let mut outward = centre - cell_vertex_mean(index, x, cell as usize);
@@ -94,7 +94,7 @@ fn outermost(index: &MeshIndex, x: &[V3]) -> Vec<(usize, usize)> {
         let apical: Vec<usize> = vertices
             .iter()
             .map(|&v| v as usize)
-            .filter(|&v| index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != u32::MAX)
+            .filter(|&v| index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != NO_TWIN)
             .collect();
         if outward.normalize().x.abs() >= 30f64.to_radians().cos() {
             if apical.iter().all(|&v| cells_of[v] == 1) {
@@ -129,7 +129,7 @@ impl PlateBuckling {
         self.extents = (hi.x - lo.x, hi.y - lo.y);
         let handle = |v: usize| index.vertex_handles[v];
         self.initial = (0..index.vertex_count())
-            .filter(|&v| index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != u32::MAX)
+            .filter(|&v| index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != NO_TWIN)
             .map(|v| {
                 let t = index.vertex_twin[v] as usize;
                 let c = (x[v] + x[t]) * 0.5 - middle;

@@ -56,7 +56,7 @@ pub fn midplane_area(index: &MeshIndex, x: &[V3]) -> f64 {
             points.clear();
             for &v in index.face_vertices(f) {
                 let twin = index.vertex_twin[v as usize];
-                if twin == u32::MAX {
+                if twin == NO_TWIN {
                     return None;
                 }
                 points.push((x[v as usize] + x[twin as usize]) * 0.5);
@@ -88,7 +88,7 @@ impl PlateStrain {
             let vertices = index.face_vertices(f);
             let centre =
                 vertices.iter().map(|&v| x[v as usize]).sum::<V3>() / vertices.len() as f64;
-            let cell = index.face_cells[f].iter().find(|&&c| c != u32::MAX);
+            let cell = index.face_cells[f].iter().find(|&&c| c != NO_CELL);
             let mut outward =
                 centre - cell_vertex_mean(index, x, *cell.expect("one cell") as usize);
             outward.z = 0.0;
@@ -96,7 +96,7 @@ impl PlateStrain {
                 .iter()
                 .map(|&v| v as usize)
                 .filter(|&v| {
-                    index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != u32::MAX
+                    index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != NO_TWIN
                 })
                 .map(|v| (v, index.vertex_twin[v] as usize))
                 .collect();

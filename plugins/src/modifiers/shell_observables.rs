@@ -8,15 +8,15 @@
 //! of a faceted shell. Cell data:
 //! `cell_centre`, `radius`, `cell_height`.
 
-use epivm_core::geometry::{area, cell_centre_of_mass, centroid};
-use epivm_core::mesh::cell_sides;
+use epivm_core::geometry::{cell_centre_of_mass, cell_heights};
+use epivm_core::mesh::{cell_sides, defect_cells};
 use epivm_core::prelude::*;
 use serde::Deserialize;
 
 use crate::theory::bending::bending_rigidity;
 use crate::theory::stretching::young_modulus;
 use crate::theory::DEFAULT_K_C;
-use crate::vertex_model::properties::{GAMMA_APICAL, GAMMA_BASAL};
+use crate::vertex_model::properties::{GAMMA_APICAL, GAMMA_BASAL, HEXAGONAL_SIDES};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -59,24 +59,6 @@ pub fn shell_shape(index: &MeshIndex, positions: &[Vector3<f64>]) -> ShellShape 
     }
 }
 
-/// Distance between the apical and basal face centroids of each cell.
-pub fn cell_heights(index: &MeshIndex, positions: &[Vector3<f64>]) -> Vec<f64> {
-    let mut points = Vec::new();
-    (0..index.cell_count())
-        .map(|c| {
-            let mut centre = |kind| {
-                let (f, _) = index
-                    .cell_face_of_kind(c, kind)
-                    .expect("monolayer cells have apical and basal faces");
-                index.face_points(f, positions, &mut points);
-                debug_assert!(area(&points) >= 0.0);
-                centroid(&points)
-            };
-            (centre(FaceKind::Apical) - centre(FaceKind::Basal)).norm()
-        })
-        .collect()
-}
-
 impl Modifier for ShellObservables {
     fn name(&self) -> &str {
         "shell_observables"
@@ -107,13 +89,13 @@ impl Modifier for ShellObservables {
             .property_column(GAMMA_BASAL, context.index, f64::NAN);
         let g = ga.iter().zip(&gb).map(|(a, b)| a + b).sum::<f64>() / ga.len() as f64;
         let fvk = young_modulus(g) * shape.mean_radius.powi(2) / bending_rigidity(g, self.k_c);
-        let sides = cell_sides(context.index);
-        let pentagons = sides.iter().filter(|&&s| s == 5).count();
-        let defects: Vec<f64> = sides
+        let pentagons = cell_sides(context.index)
             .iter()
-            .zip(&shape.radii)
-            .filter(|(&s, _)| s != 6)
-            .map(|(_, &r)| r)
+            .filter(|&&s| s == 5)
+            .count();
+        let defects: Vec<f64> = defect_cells(context.index, HEXAGONAL_SIDES)
+            .into_iter()
+            .map(|c| shape.radii[c])
             .collect();
         let o = &mut summary.observables;
         if !defects.is_empty() {

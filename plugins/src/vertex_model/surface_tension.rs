@@ -67,7 +67,7 @@ impl Force for SurfaceTension {
         let lateral = column(population, index, GAMMA_LATERAL, Some(1.0))?;
         self.face_tension = (0..index.face_count())
             .map(|f| {
-                let cells = index.face_cells[f].iter().filter(|&&c| c != u32::MAX);
+                let cells = index.face_cells[f].iter().filter(|&&c| c != NO_CELL);
                 match index.face_kind[f] {
                     FaceKind::Apical => cells.map(|&c| apical[c as usize]).sum(),
                     FaceKind::Basal => cells.map(|&c| basal[c as usize]).sum(),

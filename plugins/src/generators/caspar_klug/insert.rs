@@ -11,7 +11,7 @@ use super::predicates::{orient_rel, side, DEGENERACY_TOL};
 use super::seed::tet_faces;
 use nalgebra::Vector3;
 
-const NONE: u32 = u32::MAX;
+use super::NONE;
 
 /// Convex hull of a growing subset of unit vectors, starting from a seed tetrahedron.
 pub struct IncrementalHull<'a> {

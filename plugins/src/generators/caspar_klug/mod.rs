@@ -37,6 +37,9 @@ pub use lattice::{icosadeltahedral_points, triangulation_number};
 pub use network::{SphericalCellNetwork, ValidationError};
 pub use voronoi::{spherical_voronoi, SphericalVoronoi};
 
+/// "No triangle" / "no vertex" in the hull's and the Voronoi dual's index arrays.
+const NONE: u32 = u32::MAX;
+
 /// Largest supported triangulation number: keeps `20T` vertex ids well inside `u32` and all
 /// barycentric numerators exact in `f64`, at about 10⁸ cells (memory is the practical limit).
 pub const MAX_TRIANGULATION_NUMBER: u64 = 10_000_000;

@@ -11,7 +11,7 @@ use super::hull::Triangulation;
 use super::predicates::{orient_rel, DEGENERACY_TOL};
 use nalgebra::Vector3;
 
-const NONE: u32 = u32::MAX;
+use super::NONE;
 
 /// Voronoi cells of points on the unit sphere.
 #[derive(Clone, Debug, PartialEq)]
