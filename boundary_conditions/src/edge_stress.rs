@@ -110,6 +110,11 @@ impl Force for EdgeStress {
         "edge_stress"
     }
 
+    /// Only on plate meshes: it loads the free edges of a plate.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::PLATE
+    }
+
     fn setup(&mut self, population: &Population, index: &MeshIndex) -> Result<(), ConfigError> {
         self.prepare(index, &index.gather_positions(&population.mesh))
     }

@@ -120,6 +120,11 @@ impl Constraint for MidplaneSurface {
         Self::name_of(self.shape)
     }
 
+    /// Only on monolayer meshes: it holds the midpoints of lateral edges.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::MONOLAYER
+    }
+
     fn setup(&mut self, _: &Population, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
         self.edges = lateral_edges(index);
         if self.edges.is_empty() {

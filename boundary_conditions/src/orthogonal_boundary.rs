@@ -110,6 +110,11 @@ impl Constraint for OrthogonalBoundary {
         "orthogonal_boundary"
     }
 
+    /// Only on plate meshes: it acts on the lateral edges of a free edge.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::PLATE
+    }
+
     fn setup(&mut self, _: &Population, index: &MeshIndex, _: &[V3]) -> Result<(), ConfigError> {
         let mut vertex_cells: Vec<Vec<usize>> = vec![Vec::new(); index.vertex_count()];
         for c in 0..index.cell_count() {

@@ -56,6 +56,11 @@ impl Constraint for SimplySupported {
         "simply_supported"
     }
 
+    /// Only on plate meshes: it supports the sides of a plate.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::PLATE
+    }
+
     fn setup(&mut self, _: &Population, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
         let plate =
             PlateEdges::analyse(index, x).map_err(|e| plate_error("simply_supported", e))?;

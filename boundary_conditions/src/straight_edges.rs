@@ -54,6 +54,11 @@ impl Constraint for StraightEdges {
         "straight_edges"
     }
 
+    /// Only on plate meshes: it keeps the sides of a plate straight.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::PLATE
+    }
+
     fn setup(&mut self, _: &Population, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
         let plate = PlateEdges::analyse(index, x).map_err(|e| plate_error("straight_edges", e))?;
         self.lines = self

@@ -10,3 +10,13 @@ pub enum BoundaryCondition {
     /// Loads such as edge stresses.
     Force(Box<dyn Force>),
 }
+
+impl BoundaryCondition {
+    /// The meshes the condition works on (its constraint's or force's requirement).
+    pub fn requires(&self) -> &'static [crate::compatibility::MeshShape] {
+        match self {
+            BoundaryCondition::Constraint(c) => c.requires(),
+            BoundaryCondition::Force(f) => f.requires(),
+        }
+    }
+}

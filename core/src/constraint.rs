@@ -2,6 +2,7 @@
 
 use nalgebra::Vector3;
 
+use crate::compatibility::MeshShape;
 use crate::error::ConfigError;
 use crate::force::Configuration;
 use crate::mesh::MeshIndex;
@@ -162,6 +163,12 @@ pub trait Constraint: Send + Sync {
     /// `max_volume_error`). Default: none.
     fn observables(&self, _config: &Configuration) -> Vec<(String, serde_json::Value)> {
         Vec::new()
+    }
+
+    /// The meshes this works on ([`MeshShape::ANY`] unless overridden); a scene pairing it
+    /// with a generator of another shape is refused before anything runs.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::ANY
     }
 }
 

@@ -2,6 +2,7 @@
 
 use nalgebra::Vector3;
 
+use crate::compatibility::MeshShape;
 use crate::error::ConfigError;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
@@ -36,5 +37,11 @@ pub trait Force: Send + Sync {
     /// none.
     fn observables(&self, _config: &Configuration) -> Vec<(String, serde_json::Value)> {
         Vec::new()
+    }
+
+    /// The meshes this works on ([`MeshShape::ANY`] unless overridden); a scene pairing it
+    /// with a generator of another shape is refused before anything runs.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::ANY
     }
 }

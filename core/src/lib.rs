@@ -11,6 +11,8 @@
 pub mod analysis;
 /// Boundary conditions as constraints or loads.
 pub mod boundary;
+/// Which meshes a component works on, and the check of a scene's pairs.
+pub mod compatibility;
 /// Exact constraints given as sparse residual rows.
 pub mod constraint;
 /// Errors and divergence diagnoses.
@@ -64,6 +66,7 @@ pub use inventory;
 pub mod prelude {
     pub use crate::analysis::{Analysis, AnalysisContext, AnalysisReport};
     pub use crate::boundary::BoundaryCondition;
+    pub use crate::compatibility::MeshShape;
     pub use crate::constraint::{Constraint, ConstraintRows};
     pub use crate::error::{ConfigError, Diagnosis, EpivmError};
     pub use crate::force::{Configuration, Force};

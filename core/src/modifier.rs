@@ -2,6 +2,7 @@
 
 use nalgebra::Vector3;
 
+use crate::compatibility::MeshShape;
 use crate::error::{ConfigError, Diagnosis};
 use crate::mesh::MeshIndex;
 use crate::population::Population;
@@ -47,4 +48,10 @@ pub trait Modifier: Send {
 
     /// At the end: add observables to the summary.
     fn at_end(&mut self, _context: &StepContext, _summary: &mut Summary) {}
+
+    /// The meshes this works on ([`MeshShape::ANY`] unless overridden); a scene pairing it
+    /// with a generator of another shape is refused before anything runs.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::ANY
+    }
 }

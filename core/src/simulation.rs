@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 
 use crate::analysis::{Analysis, AnalysisContext};
 use crate::boundary::BoundaryCondition;
+use crate::compatibility::{check_pair, MeshShape};
 use crate::constraint::Constraint;
 use crate::error::{ConfigError, Diagnosis, EpivmError};
 use crate::force::Force;
@@ -85,14 +86,44 @@ impl Simulation {
 
         let mut modifiers: Vec<Box<dyn Modifier>> =
             build_all("modifiers", named(&scene.modifiers))?;
-        for modifier in &mut modifiers {
-            modifier.setup(&mut population)?;
-        }
         let mut forces: Vec<Box<dyn Force>> = build_all("forces", named(&scene.forces))?;
         let mut constraints: Vec<Box<dyn Constraint>> =
             build_all("constraints", named(&scene.constraints))?;
         let conditions: Vec<Box<BoundaryCondition>> =
             build_all("boundary_conditions", named(&scene.boundary_conditions))?;
+        // Refuse a component that does not work on this mesh before any of them runs.
+        let shape = MeshShape::of(&MeshIndex::build(&population.mesh));
+        let lists: [(&str, &[ComponentSpec], Vec<&[MeshShape]>); 4] = [
+            (
+                "modifiers",
+                &scene.modifiers,
+                modifiers.iter().map(|m| m.requires()).collect(),
+            ),
+            (
+                "forces",
+                &scene.forces,
+                forces.iter().map(|f| f.requires()).collect(),
+            ),
+            (
+                "constraints",
+                &scene.constraints,
+                constraints.iter().map(|c| c.requires()).collect(),
+            ),
+            (
+                "boundary_conditions",
+                &scene.boundary_conditions,
+                conditions.iter().map(|c| c.requires()).collect(),
+            ),
+        ];
+        for (list, specs, requirements) in lists {
+            for (i, (spec, accepts)) in specs.iter().zip(requirements).enumerate() {
+                let field = format!("{list}[{i}].name");
+                check_pair(&scene.generator.name, shape, &spec.name, &field, accepts)?;
+            }
+        }
+        for modifier in &mut modifiers {
+            modifier.setup(&mut population)?;
+        }
         for condition in conditions {
             match *condition {
                 BoundaryCondition::Constraint(c) => constraints.push(c),

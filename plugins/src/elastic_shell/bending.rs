@@ -52,6 +52,11 @@ impl Force for DihedralBending {
         "dihedral_bending"
     }
 
+    /// Only on surface meshes: it bends the hinges of a triangulated surface.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::SURFACE
+    }
+
     fn setup(&mut self, population: &Population, index: &MeshIndex) -> Result<(), ConfigError> {
         let (triangles, cells) = outward_triangles(index).map_err(|f| {
             ConfigError::new(

@@ -57,6 +57,11 @@ impl Modifier for TriangulatedShellObservables {
         "triangulated_shell_observables"
     }
 
+    /// Only on surface meshes: it reads the elastic shell's stiffness and rigidity.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::SURFACE
+    }
+
     fn at_end(&mut self, context: &StepContext, summary: &mut Summary) {
         let (mean_radius, asphericity) = vertex_asphericity(context.positions);
         let mean = |name| {

@@ -46,6 +46,11 @@ impl Force for HarmonicSprings {
         "harmonic_springs"
     }
 
+    /// Only on surface meshes: it puts springs on the edges of a triangulated surface.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::SURFACE
+    }
+
     fn setup(&mut self, population: &Population, index: &MeshIndex) -> Result<(), ConfigError> {
         let (triangles, cells) = outward_triangles(index).map_err(|f| {
             ConfigError::new(

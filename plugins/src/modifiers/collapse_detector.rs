@@ -161,6 +161,11 @@ impl Modifier for CollapseDetector {
         "collapse_detector"
     }
 
+    /// Only on monolayer meshes: it watches apical and basal faces and lateral edges.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::MONOLAYER
+    }
+
     fn after_step(&mut self, context: &StepContext) -> Result<(), Diagnosis> {
         let (index, x) = (context.index, context.positions);
         if self.initial_areas.len() != index.cell_count() {

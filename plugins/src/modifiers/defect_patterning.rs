@@ -31,6 +31,11 @@ impl Modifier for DefectPatterning {
         "defect_patterning"
     }
 
+    /// Only on monolayer meshes: it counts sides (lateral faces) and sets apical/basal tensions.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::MONOLAYER
+    }
+
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
         let index = MeshIndex::build(&population.mesh);
         let graph = NeighbourGraph::build(&index);

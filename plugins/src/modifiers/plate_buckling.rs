@@ -202,6 +202,11 @@ impl Modifier for PlateBuckling {
         "plate_buckling"
     }
 
+    /// Only on plate meshes: it measures a plate between its supported sides.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::PLATE
+    }
+
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
         let index = MeshIndex::build(&population.mesh);
         self.prepare(&index, &index.gather_positions(&population.mesh))

@@ -165,6 +165,11 @@ impl Modifier for PlateStrain {
         "plate_strain"
     }
 
+    /// Only on plate meshes: it measures the strain between the sides of a plate.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::PLATE
+    }
+
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
         let index = MeshIndex::build(&population.mesh);
         self.prepare(&index, &index.gather_positions(&population.mesh))

@@ -64,6 +64,11 @@ impl Modifier for ShellObservables {
         "shell_observables"
     }
 
+    /// Only on shell meshes: it measures a closed shell of many cells (radii from the cell centres).
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::SHELL
+    }
+
     fn cell_data(&self, context: &StepContext) -> CellData {
         let shape = shell_shape(context.index, context.positions);
         vec![
