@@ -11,12 +11,14 @@ use crate::population::Population;
 /// Residuals and sparse gradients of a set of scalar constraints, one row each.
 #[derive(Clone, Debug, Default)]
 pub struct ConstraintRows {
+    /// Residual g of each row (0 on the constraint manifold).
     pub residuals: Vec<f64>,
     offsets: Vec<usize>,
     entries: Vec<(u32, Vector3<f64>)>,
 }
 
 impl ConstraintRows {
+    /// No rows.
     pub fn new() -> Self {
         Self {
             offsets: vec![0],
@@ -24,6 +26,7 @@ impl ConstraintRows {
         }
     }
 
+    /// Removes every row, keeping the allocations.
     pub fn clear(&mut self) {
         self.residuals.clear();
         self.entries.clear();
@@ -93,9 +96,11 @@ impl ConstraintRows {
         }
     }
 
+    /// Number of rows.
     pub fn len(&self) -> usize {
         self.residuals.len()
     }
+    /// Whether there are no rows.
     pub fn is_empty(&self) -> bool {
         self.residuals.is_empty()
     }
@@ -134,6 +139,7 @@ impl ConstraintRows {
 
 /// An exact constraint, enforced by projection (no penalty).
 pub trait Constraint: Send + Sync {
+    /// The registered plugin name (named in drift diagnoses).
     fn name(&self) -> &str;
 
     /// Reads targets from the population and the initial geometry.

@@ -6,11 +6,14 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{field}: {message}")]
 pub struct ConfigError {
+    /// Where in the scene: `forces[0].params.gamma`, `solver.name`, ...
     pub field: String,
+    /// What is wrong with it (one line).
     pub message: String,
 }
 
 impl ConfigError {
+    /// An error about `field`.
     pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
         Self {
             field: field.into(),
@@ -28,39 +31,70 @@ impl ConfigError {
     }
 }
 
-/// What stopped a run before convergence.
+/// What stopped a run before convergence. `step` is always the step being attempted.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Diagnosis {
+    /// A NaN or infinity appeared.
     #[error("non-finite {what} at step {step}")]
-    NonFinite { what: &'static str, step: usize },
+    NonFinite {
+        /// The quantity that went non-finite.
+        what: &'static str,
+        /// The step being attempted.
+        step: usize,
+    },
+    /// A face turned over (its normal points into its cell).
     #[error("face {face} of cell {cell} inverted at step {step}")]
     InvertedFace {
+        /// Dense index of the cell.
         cell: usize,
+        /// Dense index of the face.
         face: usize,
+        /// The step being attempted.
         step: usize,
     },
+    /// Restoration could not bring a constraint back within its tolerance.
     #[error("constraint `{constraint}` row {row} drifted by {residual:.3e} (tolerance {tolerance:.1e}) at step {step}")]
     ConstraintDrift {
+        /// The constraint's plugin name.
         constraint: String,
+        /// The row within that constraint (e.g. the cell for a volume).
         row: usize,
+        /// The residual left.
         residual: f64,
+        /// The constraint's tolerance.
         tolerance: f64,
+        /// The step being attempted.
         step: usize,
     },
+    /// A modifier (or solver) ended the run on purpose.
     #[error("stopped by {by} at step {step}: {reason}")]
     Stopped {
+        /// Who stopped it (plugin name).
         by: String,
+        /// Why, in one line.
         reason: String,
+        /// The step being attempted.
         step: usize,
     },
+    /// A descent step raised the energy beyond round-off.
     #[error("energy rose by {rise:.3e} at step {step} (step too large)")]
-    EnergyRose { rise: f64, step: usize },
+    EnergyRose {
+        /// The energy increase.
+        rise: f64,
+        /// The step being attempted.
+        step: usize,
+    },
+    /// The Gram matrix of the constraint gradients is not positive definite.
     #[error("the constraint system is singular (dependent or degenerate constraints): {0}")]
     SingularConstraints(String),
+    /// Rejections shrank the step below its minimum.
     #[error("time step shrank below {dt_min:.1e} after repeated rejections at step {step}; last problem: {last}")]
     StepCollapse {
+        /// The smallest step allowed.
         dt_min: f64,
+        /// The step being attempted.
         step: usize,
+        /// Why the last trial was rejected.
         last: Box<Diagnosis>,
     },
 }
@@ -68,17 +102,27 @@ pub enum Diagnosis {
 /// Any error of a run.
 #[derive(Debug, thiserror::Error)]
 pub enum EpivmError {
+    /// Bad input (exit code 2).
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// The run diverged (exit code 3 from `run`).
     #[error("simulation diverged: {0}")]
     Diverged(#[from] Diagnosis),
+    /// The generated mesh broke a structural rule.
     #[error("invalid mesh: {0}")]
     InvalidMesh(#[from] crate::mesh::ValidityError),
+    /// Reading or writing a file failed.
     #[error("{path}: {message}")]
-    Io { path: PathBuf, message: String },
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// The operating system's message.
+        message: String,
+    },
 }
 
 impl EpivmError {
+    /// An I/O error at `path`.
     pub fn io(path: impl Into<PathBuf>, error: impl std::fmt::Display) -> Self {
         Self::Io {
             path: path.into(),

@@ -10,7 +10,9 @@ use crate::population::Population;
 /// The geometry a force or constraint is evaluated on.
 #[derive(Clone, Copy)]
 pub struct Configuration<'a> {
+    /// The topology, in dense index order.
     pub index: &'a MeshIndex,
+    /// Vertex positions in index order.
     pub positions: &'a [Vector3<f64>],
 }
 

@@ -51,6 +51,7 @@ impl TangentHessian {
         })
     }
 
+    /// The configuration x the operator is taken at.
     pub fn position(&self) -> &[V3] {
         &self.x
     }
@@ -58,6 +59,7 @@ impl TangentHessian {
     pub fn gradient(&self) -> &[V3] {
         &self.gradient
     }
+    /// E at x.
     pub fn energy(&self) -> f64 {
         self.energy
     }

@@ -41,6 +41,7 @@ impl Default for LanczosOptions {
 /// The lowest eigenpairs found, ascending.
 #[derive(Clone, Debug, Default)]
 pub struct Eigenpairs {
+    /// Eigenvalues, ascending.
     pub values: Vec<f64>,
     /// Unit eigenvectors (vertex fields).
     pub vectors: Vec<Vec<V3>>,
@@ -48,6 +49,7 @@ pub struct Eigenpairs {
     pub residuals: Vec<f64>,
     /// Largest |Ritz value| seen (the operator's scale).
     pub scale: f64,
+    /// Lanczos vectors built (one operator application each).
     pub iterations: usize,
     /// Whether all `count` pairs met the tolerance.
     pub converged: bool,

@@ -6,6 +6,7 @@
 //! writers), the `inventory` plugin registry, RON scenes and the simulation loop.
 //!
 //! Core knows no physics of a particular model; the 3D vertex model lives in `epivm-plugins`.
+#![deny(missing_docs)]
 
 /// End-of-run analyses of the final state (e.g. stability).
 pub mod analysis;

@@ -10,17 +10,24 @@ use crate::summary::Summary;
 
 /// Read-only view of the simulation handed to modifier hooks.
 pub struct StepContext<'a> {
+    /// Steps taken so far.
     pub step: usize,
+    /// Simulated time (iterations for minimisers).
     pub time: f64,
+    /// The cells and their properties (positions in the mesh may be stale: use `positions`).
     pub population: &'a Population,
+    /// The dense topology.
     pub index: &'a MeshIndex,
+    /// Current vertex positions in index order.
     pub positions: &'a [Vector3<f64>],
 }
 
 /// Values of one per-cell array, in index order.
 #[derive(Clone, Debug)]
 pub enum CellValues {
+    /// One number per cell.
     Scalar(Vec<f64>),
+    /// One 3-vector per cell.
     Vector(Vec<[f64; 3]>),
 }
 
@@ -29,6 +36,7 @@ pub type CellData = Vec<(String, CellValues)>;
 
 /// A hook into the simulation loop (patterning, observables, event detection, ...).
 pub trait Modifier: Send {
+    /// The registered plugin name.
     fn name(&self) -> &str;
 
     /// Before forces read their parameters: may change per-cell properties.

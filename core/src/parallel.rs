@@ -26,6 +26,7 @@ pub const CHUNK: usize = 256;
 
 /// The values and gradient entries of one chunk of consecutive items.
 pub struct Chunk {
+    /// The items of this chunk.
     pub items: Range<usize>,
     /// One value per item.
     pub values: Vec<f64>,

@@ -7,11 +7,13 @@ use crate::error::ConfigError;
 /// One documented parameter of a plugin (its schema entry).
 #[derive(Debug, Clone, Copy, serde::Serialize)]
 pub struct ParamSpec {
+    /// The field name in the scene.
     pub name: &'static str,
     /// `f64`, `u32`, `bool`, `string`, `[f64; 3]`, ...
     pub kind: &'static str,
     /// Default as written in a scene, or `None` when required.
     pub default: Option<&'static str>,
+    /// One line on what it does and its range.
     pub description: &'static str,
 }
 
@@ -23,6 +25,7 @@ pub struct Params {
 }
 
 impl Params {
+    /// Parameters `value` found at `field` (`params: ()` counts as none).
     pub fn new(value: ron::Value, field: impl Into<String>) -> Self {
         // `params: ()` reads as the unit value; it means "no parameters", like `{}`.
         let value = match value {

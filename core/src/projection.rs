@@ -229,11 +229,13 @@ pub fn project_onto_tangent(
 /// The orthogonal projector onto the constraint tangent space at one configuration: its rows
 /// and factorised Gram matrix, kept for repeated projections (Krylov methods, Lanczos).
 pub struct TangentProjector {
+    /// The constraint rows at the configuration.
     pub rows: ConstraintRows,
     factor: GramFactor,
 }
 
 impl TangentProjector {
+    /// The projector for `rows` with their factorised Gram matrix.
     pub fn new(rows: ConstraintRows, factor: GramFactor) -> Self {
         Self { rows, factor }
     }

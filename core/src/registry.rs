@@ -16,10 +16,13 @@ use crate::writer::Writer;
 
 /// A registered component of kind `T`.
 pub struct Plugin<T: ?Sized + 'static> {
+    /// The name scenes use.
     pub name: &'static str,
     /// One line shown by `epivm plugins`.
     pub description: &'static str,
+    /// Its documented parameters.
     pub params: &'static [ParamSpec],
+    /// Parses the parameters and builds the component; errors name the field.
     pub build: fn(&Params) -> Result<Box<T>, ConfigError>,
 }
 
@@ -36,17 +39,26 @@ inventory::collect!(Plugin<dyn Analysis>);
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PluginKind {
+    /// Builds the initial population.
     Generator,
+    /// An energy and its gradient.
     Force,
+    /// An exact constraint.
     Constraint,
+    /// A constraint or a load at the tissue's boundary.
     BoundaryCondition,
+    /// A hook into the loop.
     Modifier,
+    /// Advances the state.
     Solver,
+    /// Writes output frames.
     Writer,
+    /// Analyses the final state.
     Analysis,
 }
 
 impl PluginKind {
+    /// The kind as scenes and `epivm plugins` spell it.
     pub fn as_str(self) -> &'static str {
         match self {
             PluginKind::Generator => "generator",
@@ -64,15 +76,21 @@ impl PluginKind {
 /// Kind-erased description of a registered plugin.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct PluginInfo {
+    /// Which kind of plugin.
     pub kind: PluginKind,
+    /// The name scenes use.
     pub name: &'static str,
+    /// One line shown by `epivm plugins`.
     pub description: &'static str,
+    /// Its documented parameters.
     pub params: &'static [ParamSpec],
 }
 
 /// Registry look-ups for one kind of plugin.
 pub trait Registered: 'static {
+    /// The kind these plugins are.
     const KIND: PluginKind;
+    /// Every registered plugin of this kind, sorted by name.
     fn plugins() -> Vec<&'static Plugin<Self>>;
 }
 

@@ -9,9 +9,11 @@ type V3 = Vector3<f64>;
 pub struct SplitMix64(u64);
 
 impl SplitMix64 {
+    /// A generator started from `seed`.
     pub fn new(seed: u64) -> Self {
         Self(seed)
     }
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
@@ -27,6 +29,7 @@ impl SplitMix64 {
     pub fn symmetric(&mut self, a: f64) -> f64 {
         a * (2.0 * self.uniform() - 1.0)
     }
+    /// A vector with components uniform in [−a, a].
     pub fn vector(&mut self, a: f64) -> V3 {
         V3::new(self.symmetric(a), self.symmetric(a), self.symmetric(a))
     }

@@ -24,6 +24,7 @@ type V3 = Vector3<f64>;
 /// The lowest deformation modes at one configuration.
 #[derive(Clone, Debug)]
 pub struct Stability {
+    /// The lowest eigenpairs of P∇²L P.
     pub eigenpairs: Eigenpairs,
     /// Rigid-body motions deflated (0–6).
     pub rigid_modes: usize,

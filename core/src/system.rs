@@ -17,22 +17,30 @@ type V3 = Vector3<f64>;
 /// Energy, its split by force, and the total gradient at one configuration.
 #[derive(Clone, Debug)]
 pub struct Evaluation {
+    /// Total energy.
     pub energy: f64,
+    /// Energy of each force, by name.
     pub terms: Vec<(String, f64)>,
+    /// ∇E per vertex, index order.
     pub gradient: Vec<V3>,
 }
 
 /// The worst constraint residual at a configuration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Residual {
+    /// The constraint's plugin name.
     pub constraint: String,
+    /// The row within that constraint.
     pub row: usize,
+    /// The residual g of that row.
     pub residual: f64,
+    /// The constraint's tolerance.
     pub tolerance: f64,
 }
 
 /// Forces and constraints on a fixed topology.
 pub struct System {
+    /// The dense topology every force and constraint is evaluated on.
     pub index: MeshIndex,
     forces: Vec<Box<dyn Force>>,
     constraints: Vec<Box<dyn Constraint>>,
@@ -45,6 +53,7 @@ pub struct System {
 const MAX_RESTORE_ITERATIONS: usize = 25;
 
 impl System {
+    /// The system of these forces and constraints on `index` (call `setup` next).
     pub fn new(
         index: MeshIndex,
         forces: Vec<Box<dyn Force>>,
@@ -78,9 +87,11 @@ impl System {
         }
     }
 
+    /// The forces' names, in scene order.
     pub fn force_names(&self) -> Vec<String> {
         self.forces.iter().map(|f| f.name().to_owned()).collect()
     }
+    /// The constraints' names, in scene order.
     pub fn constraint_names(&self) -> Vec<String> {
         self.constraints
             .iter()

@@ -18,17 +18,23 @@ pub const NO_TWIN: u32 = u32::MAX;
 /// Dense topology of a [`Mesh`].
 #[derive(Clone, Debug, Default)]
 pub struct MeshIndex {
+    /// The mesh's `topology_version` this index was built from.
     pub topology_version: u64,
+    /// Handle of each dense vertex.
     pub vertex_handles: Vec<VertexHandle>,
+    /// Sheet (apical or basal) of each vertex.
     pub vertex_side: Vec<Side>,
     /// Dense index of the apical/basal twin of each vertex ([`NO_TWIN`] if unpaired).
     pub vertex_twin: Vec<u32>,
+    /// Handle of each dense face.
     pub face_handles: Vec<FaceHandle>,
+    /// Kind (apical, basal, lateral) of each face.
     pub face_kind: Vec<FaceKind>,
     face_offsets: Vec<u32>,
     face_vertex_ids: Vec<u32>,
     /// The (up to two) cells sharing each face, `NO_CELL` where absent; entry 0 is always a cell.
     pub face_cells: Vec<[u32; 2]>,
+    /// Handle of each dense cell.
     pub cell_handles: Vec<CellHandle>,
     cell_offsets: Vec<u32>,
     cell_face_ids: Vec<u32>,
@@ -116,12 +122,15 @@ impl MeshIndex {
         index
     }
 
+    /// Number of vertices.
     pub fn vertex_count(&self) -> usize {
         self.vertex_handles.len()
     }
+    /// Number of faces.
     pub fn face_count(&self) -> usize {
         self.face_handles.len()
     }
+    /// Number of cells.
     pub fn cell_count(&self) -> usize {
         self.cell_handles.len()
     }
@@ -156,9 +165,11 @@ impl MeshIndex {
         self.cell_faces(c).find(|&(f, _)| self.face_kind[f] == kind)
     }
 
+    /// Dense index of a vertex handle (`None` if it is not in this index).
     pub fn vertex_id(&self, v: VertexHandle) -> Option<usize> {
         self.vertex_of.get(v).map(|&i| i as usize)
     }
+    /// Dense index of a cell handle (`None` if it is not in this index).
     pub fn cell_id(&self, c: CellHandle) -> Option<usize> {
         self.cell_of.get(c).map(|&i| i as usize)
     }

@@ -7,8 +7,12 @@ pub mod index;
 /// The cell-neighbour graph (petgraph), rings and topological defects.
 pub mod neighbours;
 /// Slot-map storage of vertices, faces and cells ("Set + Handle").
+// The mutable-mesh branch rewrites and documents storage and validity: allowed here until the
+// merge (then remove these two `allow`s).
+#[allow(missing_docs)]
 pub mod storage;
 /// Structural validity checks (closed, outward, quads, pairing, no dangling vertex).
+#[allow(missing_docs)]
 pub mod validity;
 
 pub use handles::{CellHandle, FaceHandle, VertexHandle};
