@@ -93,34 +93,21 @@ impl Simulation {
             build_all("boundary_conditions", named(&scene.boundary_conditions))?;
         // Refuse a component that does not work on this mesh before any of them runs.
         let shape = MeshShape::of(&MeshIndex::build(&population.mesh));
-        let lists: [(&str, &[ComponentSpec], Vec<&[MeshShape]>); 4] = [
-            (
-                "modifiers",
-                &scene.modifiers,
-                modifiers.iter().map(|m| m.requires()).collect(),
-            ),
-            (
-                "forces",
-                &scene.forces,
-                forces.iter().map(|f| f.requires()).collect(),
-            ),
-            (
-                "constraints",
-                &scene.constraints,
-                constraints.iter().map(|c| c.requires()).collect(),
-            ),
-            (
-                "boundary_conditions",
-                &scene.boundary_conditions,
-                conditions.iter().map(|c| c.requires()).collect(),
-            ),
-        ];
-        for (list, specs, requirements) in lists {
-            for (i, (spec, accepts)) in specs.iter().zip(requirements).enumerate() {
+        let check = |list: &str, specs: &[ComponentSpec], accepts: Vec<&[MeshShape]>| {
+            let pairs = specs.iter().zip(accepts).enumerate();
+            pairs.try_for_each(|(i, (spec, accepts))| {
                 let field = format!("{list}[{i}].name");
-                check_pair(&scene.generator.name, shape, &spec.name, &field, accepts)?;
-            }
-        }
+                check_pair(&scene.generator.name, shape, &spec.name, &field, accepts)
+            })
+        };
+        let accepts = modifiers.iter().map(|m| m.requires()).collect();
+        check("modifiers", &scene.modifiers, accepts)?;
+        let accepts = forces.iter().map(|f| f.requires()).collect();
+        check("forces", &scene.forces, accepts)?;
+        let accepts = constraints.iter().map(|c| c.requires()).collect();
+        check("constraints", &scene.constraints, accepts)?;
+        let accepts = conditions.iter().map(|c| c.requires()).collect();
+        check("boundary_conditions", &scene.boundary_conditions, accepts)?;
         for modifier in &mut modifiers {
             modifier.setup(&mut population)?;
         }
