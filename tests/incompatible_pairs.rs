@@ -116,9 +116,8 @@ fn scene(generator: usize, component: usize) -> String {
 #[test]
 fn every_incompatible_pair_is_refused_naming_both_and_every_other_pair_builds() {
     let mut refused = Vec::new();
-    for g in 0..GENERATORS.len() {
-        for c in 0..COMPONENTS.len() {
-            let (generator, (list, component, _)) = (GENERATORS[g].0, COMPONENTS[c]);
+    for (g, &(generator, _, _)) in GENERATORS.iter().enumerate() {
+        for (c, &(list, component, _)) in COMPONENTS.iter().enumerate() {
             let text = scene(g, c);
             let built = Simulation::build(Scene::from_ron(&text, "pair").unwrap());
             let expected_refusal = REFUSED.contains(&(generator, component));

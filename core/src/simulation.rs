@@ -94,7 +94,7 @@ impl Simulation {
         // Refuse a component that does not work on this mesh before any of them runs.
         let shape = MeshShape::of(&MeshIndex::build(&population.mesh));
         let check = |list: &str, specs: &[ComponentSpec], accepts: Vec<&[MeshShape]>| {
-            let pairs = specs.iter().zip(accepts).enumerate();
+            let mut pairs = specs.iter().zip(accepts).enumerate();
             pairs.try_for_each(|(i, (spec, accepts))| {
                 let field = format!("{list}[{i}].name");
                 check_pair(&scene.generator.name, shape, &spec.name, &field, accepts)
