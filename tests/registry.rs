@@ -63,5 +63,5 @@ fn epivm_plugins_lists_exactly_the_registered_set() {
 fn the_table_lists_every_plugin_with_its_parameters() {
     let out = run(&["plugins"]);
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("hex_plate") && text.contains("nx: u32 (required)"));
+    assert!(text.contains("hex_plate") && text.contains("nx: i64 (required)"));
 }

@@ -20,6 +20,7 @@
 //! i.e. minus the work done since the initial geometry; its gradient is exact.
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use crate::plate_edges::{plate_error, LateralEdge, PlateEdges};
@@ -51,10 +52,13 @@ pub struct EdgeStress {
     extents: (f64, f64),
 }
 
-#[derive(Deserialize, Default)]
+/// The parameters of `edge_stress`.
+#[derive(Deserialize, Default, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-struct StressParams {
+pub struct StressParams {
+    /// Stress on the x-edges (total force sigma_xx L_y); positive = tension.
     sigma_xx: f64,
+    /// Stress on the y-edges (total force sigma_yy L_x); positive = tension.
     sigma_yy: f64,
 }
 
@@ -106,10 +110,6 @@ impl EdgeStress {
 }
 
 impl Force for EdgeStress {
-    fn name(&self) -> &str {
-        "edge_stress"
-    }
-
     fn setup(&mut self, population: &Population, index: &MeshIndex) -> Result<(), ConfigError> {
         self.prepare(index, &index.gather_positions(&population.mesh))
     }
@@ -132,27 +132,19 @@ impl Force for EdgeStress {
     }
 }
 
-inventory::submit! {
-    Plugin::<BoundaryCondition> {
-        name: "edge_stress",
-        description: "edge stresses sigma_xx, sigma_yy on the rectangular plate: total sigma*L shared by the paired edge nodes, equal and opposite along each pair's chord (conservative)",
-        params: &[
-            ParamSpec { name: "sigma_xx", kind: "f64", default: Some("0.0"), description: "stress on the x-edges (total force sigma_xx L_y); positive = tension" },
-            ParamSpec { name: "sigma_yy", kind: "f64", default: Some("0.0"), description: "stress on the y-edges (total force sigma_yy L_x); positive = tension" },
-        ],
-        build: |params| {
-            let p: StressParams = params.parse()?;
-            for (name, value) in [("sigma_xx", p.sigma_xx), ("sigma_yy", p.sigma_yy)] {
-                if !value.is_finite() {
-                    return Err(params.error(name, format!("must be finite, got {value}")));
-                }
+impl FromParams for EdgeStress {
+    type Params = StressParams;
+    fn from_params(p: StressParams, at: &Params) -> Result<Self, ConfigError> {
+        for (name, value) in [("sigma_xx", p.sigma_xx), ("sigma_yy", p.sigma_yy)] {
+            if !value.is_finite() {
+                return Err(at.error(name, format!("must be finite, got {value}")));
             }
-            Ok(Box::new(BoundaryCondition::Force(Box::new(EdgeStress::new(p.sigma_xx, p.sigma_yy)))))
-        },
+        }
+        Ok(EdgeStress::new(p.sigma_xx, p.sigma_yy))
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(BoundaryCondition::Force, EdgeStress, "edge_stress", "edge stresses sigma_xx, sigma_yy on the rectangular plate: total sigma*L shared by the paired edge nodes, equal and opposite along each pair's chord (conservative)");
 
 #[cfg(test)]
 mod tests {

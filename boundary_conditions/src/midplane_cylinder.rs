@@ -2,71 +2,20 @@
 //! along y (cylindrical bending of the plate, paper main text "Stretching and bending"); see
 //! [`crate::midplane_surface`] for the surface, its sign convention and the rows.
 
-use epivm_core::prelude::*;
-use serde::Deserialize;
+use crate::midplane_surface::{Cylinder, MidplaneSurface};
 
-use crate::midplane_surface::{MidplaneSurface, Shape};
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct SurfaceParams {
-    pub curvature: f64,
-    #[serde(default = "default_tolerance")]
-    pub tolerance: f64,
-}
-
-fn default_tolerance() -> f64 {
-    1e-12
-}
-
-/// Builds the surface constraint of `shape` from scene parameters.
-pub(crate) fn build(params: &Params, shape: Shape) -> Result<Box<BoundaryCondition>, ConfigError> {
-    let p: SurfaceParams = params.parse()?;
-    params.require_positive("tolerance", p.tolerance)?;
-    if !p.curvature.is_finite() {
-        return Err(params.error("curvature", format!("must be finite, got {}", p.curvature)));
-    }
-    let surface = MidplaneSurface::new(shape, p.curvature, p.tolerance);
-    Ok(Box::new(BoundaryCondition::Constraint(Box::new(surface))))
-}
-
-/// The parameters of both surfaces.
-pub(crate) const PARAMS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "curvature",
-        kind: "f64",
-        default: None,
-        description:
-            "c = 1/R of the mid-plane; > 0 bends towards +z (apical side concave), 0 is flat",
-    },
-    ParamSpec {
-        name: "tolerance",
-        kind: "f64",
-        default: Some("1e-12"),
-        description: "largest distance from the surface accepted after correction",
-    },
-];
-
-inventory::submit! {
-    Plugin::<BoundaryCondition> {
-        name: "midplane_cylinder",
-        description: "every lateral-edge centre held on a cylinder (axis along y) of curvature c through the plate's mid-plane centre (exact)",
-        params: PARAMS,
-        build: |params| build(params, Shape::Cylinder),
-    }
-}
-
-use epivm_core::inventory;
+epivm_core::register!(BoundaryCondition::Constraint, MidplaneSurface<Cylinder>, "midplane_cylinder", "every lateral-edge centre held on a cylinder (axis along y) of curvature c through the plate's mid-plane centre (exact)");
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::tests::support::{check_rows, constraint, plate, relax, surface_tension, volumes};
+    use epivm_core::prelude::*;
 
     type V3 = Vector3<f64>;
 
     /// Distance of each lateral-edge centre from the cylinder, from its exact geometry.
-    fn worst_distance(surface: &MidplaneSurface, x: &[V3]) -> f64 {
+    fn worst_distance(surface: &MidplaneSurface<Cylinder>, x: &[V3]) -> f64 {
         let r = 1.0 / surface.curvature;
         let axis = surface.origin() + V3::z() * r;
         surface
@@ -84,9 +33,9 @@ mod tests {
         nx: i64,
         ny: i64,
         noise: f64,
-    ) -> (Population, MeshIndex, Vec<V3>, MidplaneSurface) {
+    ) -> (Population, MeshIndex, Vec<V3>, MidplaneSurface<Cylinder>) {
         let (population, index, x) = plate(nx, ny, noise, 2);
-        let mut surface = MidplaneSurface::new(Shape::Cylinder, c, 1e-12);
+        let mut surface = MidplaneSurface::<Cylinder>::new(c, 1e-12);
         surface.setup(&population, &index, &x).unwrap();
         (population, index, x, surface)
     }

@@ -2,31 +2,19 @@
 //! the plate, paper main text "Stretching and bending"); see [`crate::midplane_surface`] for the
 //! surface, its sign convention and the rows.
 
-use epivm_core::prelude::*;
+use crate::midplane_surface::{MidplaneSurface, Sphere};
 
-use crate::midplane_cylinder::{build, PARAMS};
-use crate::midplane_surface::Shape;
-
-inventory::submit! {
-    Plugin::<BoundaryCondition> {
-        name: "midplane_sphere",
-        description: "every lateral-edge centre held on a sphere of curvature c through the plate's mid-plane centre (exact)",
-        params: PARAMS,
-        build: |params| build(params, Shape::Sphere),
-    }
-}
-
-use epivm_core::inventory;
+epivm_core::register!(BoundaryCondition::Constraint, MidplaneSurface<Sphere>, "midplane_sphere", "every lateral-edge centre held on a sphere of curvature c through the plate's mid-plane centre (exact)");
 
 #[cfg(test)]
 mod tests {
-    use crate::midplane_surface::{MidplaneSurface, Shape};
+    use crate::midplane_surface::{MidplaneSurface, Sphere};
     use crate::tests::support::{check_rows, constraint, plate, relax, surface_tension, volumes};
     use epivm_core::prelude::*;
 
     type V3 = Vector3<f64>;
 
-    fn worst_distance(surface: &MidplaneSurface, x: &[V3]) -> f64 {
+    fn worst_distance(surface: &MidplaneSurface<Sphere>, x: &[V3]) -> f64 {
         let r = 1.0 / surface.curvature;
         let centre = surface.origin() + V3::z() * r;
         surface
@@ -40,7 +28,7 @@ mod tests {
     fn rows_have_exact_gradients() {
         for c in [0.2, -0.1, 0.0] {
             let (population, index, x) = plate(3, 4, 0.1, 4);
-            let mut surface = MidplaneSurface::new(Shape::Sphere, c, 1e-12);
+            let mut surface = MidplaneSurface::<Sphere>::new(c, 1e-12);
             surface.setup(&population, &index, &x).unwrap();
             assert_eq!(check_rows(&surface, &index, &x), index.vertex_count() / 2);
         }
@@ -50,7 +38,7 @@ mod tests {
     fn relaxes_onto_the_sphere_at_constant_volume() {
         let c = 0.1;
         let (population, index, x) = plate(4, 4, 0.05, 6);
-        let mut surface = MidplaneSurface::new(Shape::Sphere, c, 1e-12);
+        let mut surface = MidplaneSurface::<Sphere>::new(c, 1e-12);
         surface.setup(&population, &index, &x).unwrap();
         let relaxed = relax(
             &population,

@@ -21,7 +21,11 @@
 //! lift lateral edges vertically instead of tilting them along the normals. Set-up refuses a
 //! bend beyond |c|·(half-diagonal) = 2.5 rad or |c|·h/2 = 0.5.
 
+use std::marker::PhantomData;
+
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
+use serde::Deserialize;
 
 use crate::plate_edges::{lateral_edges, plate_centre, LateralEdge, PlateEdges};
 
@@ -37,31 +41,76 @@ pub enum Shape {
     Sphere,
 }
 
-/// Holds every lateral-edge centre on a cylinder or sphere of curvature `curvature`.
+/// A shape as a type, so that each registered surface is a plugin type of its own.
+pub trait SurfaceShape: Send + Sync + 'static {
+    /// The shape.
+    const SHAPE: Shape;
+}
+
+/// The cylinder of `midplane_cylinder` (axis along y).
 #[derive(Debug)]
-pub struct MidplaneSurface {
-    pub shape: Shape,
+pub struct Cylinder;
+
+impl SurfaceShape for Cylinder {
+    const SHAPE: Shape = Shape::Cylinder;
+}
+
+/// The sphere of `midplane_sphere`.
+#[derive(Debug)]
+pub struct Sphere;
+
+impl SurfaceShape for Sphere {
+    const SHAPE: Shape = Shape::Sphere;
+}
+
+/// Holds every lateral-edge centre on a cylinder or sphere `S` of curvature `curvature`.
+#[derive(Debug)]
+pub struct MidplaneSurface<S> {
+    /// c = 1/R.
     pub curvature: f64,
+    /// Largest residual accepted after a correction.
     pub tolerance: f64,
     origin: V3,
     edges: Vec<LateralEdge>,
+    shape: PhantomData<S>,
 }
 
-impl MidplaneSurface {
-    pub fn new(shape: Shape, curvature: f64, tolerance: f64) -> Self {
+/// The parameters of `midplane_cylinder` and `midplane_sphere`.
+#[derive(Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceParams {
+    /// c = 1/R of the mid-plane; > 0 bends towards +z (apical side concave), 0 is flat.
+    #[schemars(example = 0.05)]
+    pub curvature: f64,
+    /// Largest distance from the surface accepted after correction.
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+}
+
+fn default_tolerance() -> f64 {
+    1e-12
+}
+
+impl<S: SurfaceShape> FromParams for MidplaneSurface<S> {
+    type Params = SurfaceParams;
+    fn from_params(p: SurfaceParams, at: &Params) -> Result<Self, ConfigError> {
+        at.require_positive("tolerance", p.tolerance)?;
+        if !p.curvature.is_finite() {
+            return Err(at.error("curvature", format!("must be finite, got {}", p.curvature)));
+        }
+        Ok(Self::new(p.curvature, p.tolerance))
+    }
+}
+
+impl<S: SurfaceShape> MidplaneSurface<S> {
+    /// A surface of curvature `curvature`, set up later from the plate.
+    pub fn new(curvature: f64, tolerance: f64) -> Self {
         Self {
-            shape,
             curvature,
             tolerance,
             origin: V3::zeros(),
             edges: Vec::new(),
-        }
-    }
-
-    fn name_of(shape: Shape) -> &'static str {
-        match shape {
-            Shape::Cylinder => "midplane_cylinder",
-            Shape::Sphere => "midplane_sphere",
+            shape: PhantomData,
         }
     }
 
@@ -78,7 +127,7 @@ impl MidplaneSurface {
     /// q = p − P₀, without the axial (y) component for the cylinder.
     fn offset(&self, p: V3) -> V3 {
         let mut q = p - self.origin;
-        if self.shape == Shape::Cylinder {
+        if S::SHAPE == Shape::Cylinder {
             q.y = 0.0;
         }
         q
@@ -115,11 +164,10 @@ impl MidplaneSurface {
     }
 }
 
-impl Constraint for MidplaneSurface {
-    fn name(&self) -> &str {
-        Self::name_of(self.shape)
-    }
-
+impl<S: SurfaceShape> Constraint for MidplaneSurface<S>
+where
+    Self: Named,
+{
     fn setup(&mut self, _: &Population, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
         self.edges = lateral_edges(index);
         if self.edges.is_empty() {
@@ -182,10 +230,19 @@ mod tests {
 
     #[test]
     fn the_wrap_puts_an_unperturbed_plate_on_the_surface_with_edges_along_its_normals() {
-        for shape in [Shape::Cylinder, Shape::Sphere] {
+        check_wrap::<Cylinder>();
+        check_wrap::<Sphere>();
+    }
+
+    fn check_wrap<S: SurfaceShape>()
+    where
+        MidplaneSurface<S>: Constraint,
+    {
+        let shape = S::SHAPE;
+        {
             for c in [0.3, -0.2, 1e-9] {
                 let (population, index, mut x) = plate(4, 5, 0.0, 0);
-                let mut surface = MidplaneSurface::new(shape, c, 1e-12);
+                let mut surface = MidplaneSurface::<S>::new(c, 1e-12);
                 surface.setup(&population, &index, &x).unwrap();
                 let flat = x.clone();
                 surface.initial_positions(&index, &mut x);
@@ -222,11 +279,11 @@ mod tests {
     fn flat_curvature_leaves_the_plate_alone_and_too_strong_curvature_is_refused() {
         let (population, index, mut x) = plate(3, 3, 0.05, 1);
         let flat = x.clone();
-        let mut surface = MidplaneSurface::new(Shape::Sphere, 0.0, 1e-12);
+        let mut surface = MidplaneSurface::<Sphere>::new(0.0, 1e-12);
         surface.setup(&population, &index, &x).unwrap();
         surface.initial_positions(&index, &mut x);
         assert_eq!(x, flat);
-        let mut tight = MidplaneSurface::new(Shape::Cylinder, 2.0, 1e-12);
+        let mut tight = MidplaneSurface::<Cylinder>::new(2.0, 1e-12);
         let error = tight.setup(&population, &index, &x).unwrap_err();
         assert!(error.to_string().contains("curvature"), "{error}");
     }

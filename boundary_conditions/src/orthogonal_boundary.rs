@@ -14,6 +14,7 @@ use std::collections::BTreeSet;
 
 use epivm_core::geometry::face::{unit_normal, unit_normal_directional_gradient};
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 type V3 = Vector3<f64>;
@@ -34,13 +35,15 @@ pub struct OrthogonalBoundary {
     tolerance: f64,
 }
 
-#[derive(Deserialize)]
+/// The parameters of `orthogonal_boundary`.
+#[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-struct Params_ {
+pub struct OrthogonalParams {
+    /// Largest perpendicular edge component accepted after correction.
     tolerance: f64,
 }
 
-impl Default for Params_ {
+impl Default for OrthogonalParams {
     fn default() -> Self {
         Self { tolerance: 1e-12 }
     }
@@ -106,10 +109,6 @@ impl OrthogonalBoundary {
 }
 
 impl Constraint for OrthogonalBoundary {
-    fn name(&self) -> &str {
-        "orthogonal_boundary"
-    }
-
     fn setup(&mut self, _: &Population, index: &MeshIndex, _: &[V3]) -> Result<(), ConfigError> {
         let mut vertex_cells: Vec<Vec<usize>> = vec![Vec::new(); index.vertex_count()];
         for c in 0..index.cell_count() {
@@ -168,20 +167,18 @@ impl Constraint for OrthogonalBoundary {
     }
 }
 
-inventory::submit! {
-    Plugin::<BoundaryCondition> {
-        name: "orthogonal_boundary",
-        description: "free-edge lateral edges kept parallel to the averaged apico-basal normal of their cells (exact)",
-        params: &[ParamSpec { name: "tolerance", kind: "f64", default: Some("1e-12"), description: "largest perpendicular edge component accepted after correction" }],
-        build: |params| {
-            let p: Params_ = params.parse()?;
-            params.require_positive("tolerance", p.tolerance)?;
-            Ok(Box::new(BoundaryCondition::Constraint(Box::new(OrthogonalBoundary { edges: Vec::new(), tolerance: p.tolerance }))))
-        },
+impl FromParams for OrthogonalBoundary {
+    type Params = OrthogonalParams;
+    fn from_params(p: OrthogonalParams, at: &Params) -> Result<Self, ConfigError> {
+        at.require_positive("tolerance", p.tolerance)?;
+        Ok(OrthogonalBoundary {
+            edges: Vec::new(),
+            tolerance: p.tolerance,
+        })
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(BoundaryCondition::Constraint, OrthogonalBoundary, "orthogonal_boundary", "free-edge lateral edges kept parallel to the averaged apico-basal normal of their cells (exact)");
 
 #[cfg(test)]
 mod tests {

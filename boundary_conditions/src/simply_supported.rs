@@ -9,6 +9,7 @@
 //! free (a hinge, not a clamp).
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use crate::plate_edges::{parse_sides, plate_centre, plate_error, LateralEdge, PlateEdges};
@@ -24,10 +25,13 @@ pub struct SimplySupported {
     height: f64,
 }
 
-#[derive(Deserialize)]
+/// The parameters of `simply_supported`.
+#[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-struct SupportParams {
+pub struct SupportParams {
+    /// Supported edges: "x" (the loaded x-edges), "y" or "all".
     sides: String,
+    /// Largest height error accepted after correction.
     tolerance: f64,
 }
 
@@ -52,10 +56,6 @@ impl SimplySupported {
 }
 
 impl Constraint for SimplySupported {
-    fn name(&self) -> &str {
-        "simply_supported"
-    }
-
     fn setup(&mut self, _: &Population, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
         let plate =
             PlateEdges::analyse(index, x).map_err(|e| plate_error("simply_supported", e))?;
@@ -82,24 +82,21 @@ impl Constraint for SimplySupported {
     }
 }
 
-inventory::submit! {
-    Plugin::<BoundaryCondition> {
-        name: "simply_supported",
-        description: "centres of the outermost lateral edges of the x-edges (or all edges) held on the initial mid-plane z = h/2 (exact)",
-        params: &[
-            ParamSpec { name: "sides", kind: "string", default: Some("\"x\""), description: "supported edges: \"x\" (the loaded x-edges), \"y\" or \"all\"" },
-            ParamSpec { name: "tolerance", kind: "f64", default: Some("1e-12"), description: "largest height error accepted after correction" },
-        ],
-        build: |params| {
-            let p: SupportParams = params.parse()?;
-            params.require_positive("tolerance", p.tolerance)?;
-            let sides = parse_sides(params, &p.sides)?;
-            Ok(Box::new(BoundaryCondition::Constraint(Box::new(SimplySupported { sides, tolerance: p.tolerance, edges: Vec::new(), height: 0.0 }))))
-        },
+impl FromParams for SimplySupported {
+    type Params = SupportParams;
+    fn from_params(p: SupportParams, at: &Params) -> Result<Self, ConfigError> {
+        at.require_positive("tolerance", p.tolerance)?;
+        let sides = parse_sides(at, &p.sides)?;
+        Ok(SimplySupported {
+            sides,
+            tolerance: p.tolerance,
+            edges: Vec::new(),
+            height: 0.0,
+        })
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(BoundaryCondition::Constraint, SimplySupported, "simply_supported", "centres of the outermost lateral edges of the x-edges (or all edges) held on the initial mid-plane z = h/2 (exact)");
 
 #[cfg(test)]
 mod tests {

@@ -11,6 +11,7 @@
 //! never the tilt a − b that `orthogonal_boundary` fixes, nor z that `simply_supported` fixes.
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use crate::plate_edges::{parse_sides, plate_error, side_normal, LateralEdge, PlateEdges};
@@ -26,10 +27,13 @@ pub struct StraightEdges {
     lines: Vec<(V3, Vec<LateralEdge>)>,
 }
 
-#[derive(Deserialize)]
+/// The parameters of `straight_edges`.
+#[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-struct StraightParams {
+pub struct StraightParams {
+    /// Straight edges: "all", "x" or "y".
     sides: String,
+    /// Largest distance from the plane accepted after correction.
     tolerance: f64,
 }
 
@@ -50,10 +54,6 @@ impl StraightEdges {
 }
 
 impl Constraint for StraightEdges {
-    fn name(&self) -> &str {
-        "straight_edges"
-    }
-
     fn setup(&mut self, _: &Population, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
         let plate = PlateEdges::analyse(index, x).map_err(|e| plate_error("straight_edges", e))?;
         self.lines = self
@@ -82,24 +82,20 @@ impl Constraint for StraightEdges {
     }
 }
 
-inventory::submit! {
-    Plugin::<BoundaryCondition> {
-        name: "straight_edges",
-        description: "outermost lateral-edge centres of each plate edge kept in a common plane normal to the edge (movable rigid frame, exact)",
-        params: &[
-            ParamSpec { name: "sides", kind: "string", default: Some("\"all\""), description: "straight edges: \"all\", \"x\" or \"y\"" },
-            ParamSpec { name: "tolerance", kind: "f64", default: Some("1e-12"), description: "largest distance from the plane accepted after correction" },
-        ],
-        build: |params| {
-            let p: StraightParams = params.parse()?;
-            params.require_positive("tolerance", p.tolerance)?;
-            let sides = parse_sides(params, &p.sides)?;
-            Ok(Box::new(BoundaryCondition::Constraint(Box::new(StraightEdges { sides, tolerance: p.tolerance, lines: Vec::new() }))))
-        },
+impl FromParams for StraightEdges {
+    type Params = StraightParams;
+    fn from_params(p: StraightParams, at: &Params) -> Result<Self, ConfigError> {
+        at.require_positive("tolerance", p.tolerance)?;
+        let sides = parse_sides(at, &p.sides)?;
+        Ok(StraightEdges {
+            sides,
+            tolerance: p.tolerance,
+            lines: Vec::new(),
+        })
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(BoundaryCondition::Constraint, StraightEdges, "straight_edges", "outermost lateral-edge centres of each plate edge kept in a common plane normal to the edge (movable rigid frame, exact)");
 
 #[cfg(test)]
 mod tests {

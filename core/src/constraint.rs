@@ -6,6 +6,7 @@ use crate::error::ConfigError;
 use crate::force::Configuration;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
+use crate::register::Named;
 
 /// Residuals and sparse gradients of a set of scalar constraints, one row each.
 #[derive(Clone, Debug, Default)]
@@ -132,9 +133,7 @@ impl ConstraintRows {
 }
 
 /// An exact constraint, enforced by projection (no penalty).
-pub trait Constraint: Send + Sync {
-    fn name(&self) -> &str;
-
+pub trait Constraint: Named + Send + Sync {
     /// Reads targets from the population and the initial geometry.
     fn setup(
         &mut self,

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use crate::error::ConfigError;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
+use crate::register::Named;
 
 /// The geometry a force or constraint is evaluated on.
 #[derive(Clone, Copy)]
@@ -14,10 +15,9 @@ pub struct Configuration<'a> {
 }
 
 /// A force derived from an energy, F = −∇E (non-conservative loads may report their work potential).
-pub trait Force: Send + Sync {
-    /// The registered plugin name (also the key in `summary.json`'s `energy_terms`).
-    fn name(&self) -> &str;
-
+///
+/// Its name (the key in `summary.json`'s `energy_terms`) is the registered one, from [`Named`].
+pub trait Force: Named + Send + Sync {
     /// Reads per-cell parameters from the population; called again after topology changes.
     fn setup(&mut self, _population: &Population, _index: &MeshIndex) -> Result<(), ConfigError> {
         Ok(())

@@ -35,6 +35,8 @@ pub mod params;
 pub mod population;
 /// Sparse Gram systems for exact projection onto constraints.
 pub mod projection;
+/// One-line plugin registration.
+pub mod register;
 /// The plugin registry.
 pub mod registry;
 /// Seeded deterministic random numbers.
@@ -57,6 +59,7 @@ pub mod testing;
 pub mod writer;
 
 pub use inventory;
+pub use schemars;
 
 /// The names a plugin author needs.
 pub mod prelude {
@@ -72,6 +75,7 @@ pub mod prelude {
     pub use crate::modifier::{CellData, CellValues, Modifier, StepContext};
     pub use crate::params::{ParamSpec, Params};
     pub use crate::population::{CellPopulation, CellProperties, Population};
+    pub use crate::register::{FromParams, Named, NoParams};
     pub use crate::registry::Plugin;
     pub use crate::solver::{Solver, SolverState, StepReport};
     pub use crate::summary::Summary;

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use crate::error::{ConfigError, Diagnosis};
 use crate::mesh::MeshIndex;
 use crate::population::Population;
+use crate::register::Named;
 use crate::summary::Summary;
 
 /// Read-only view of the simulation handed to modifier hooks.
@@ -27,9 +28,7 @@ pub enum CellValues {
 pub type CellData = Vec<(String, CellValues)>;
 
 /// A hook into the simulation loop (patterning, observables, event detection, ...).
-pub trait Modifier: Send {
-    fn name(&self) -> &str;
-
+pub trait Modifier: Named + Send {
     /// Before forces read their parameters: may change per-cell properties.
     fn setup(&mut self, _population: &mut Population) -> Result<(), ConfigError> {
         Ok(())

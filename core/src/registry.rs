@@ -1,7 +1,8 @@
 //! The plugin registry: every component is registered by name with `inventory`.
 //!
-//! A plugin crate submits `Plugin<dyn Force>` (or another kind) entries; the binary must name
-//! each plugin crate (`use epivm_plugins as _;`), or the linker drops their registrations.
+//! A plugin crate registers each plugin with one [`register!`](crate::register!) line, which
+//! submits a `Plugin<dyn Force>` (or another kind) entry; the binary must name each plugin crate
+//! (`use epivm_plugins as _;`), or the linker drops their registrations.
 
 use crate::boundary::BoundaryCondition;
 use crate::constraint::Constraint;
@@ -9,17 +10,30 @@ use crate::error::ConfigError;
 use crate::force::Force;
 use crate::generator::Generator;
 use crate::modifier::Modifier;
-use crate::params::{ParamSpec, Params};
+use crate::params::{param_specs, AcceptedField, ParamSpec, Params};
 use crate::solver::Solver;
 use crate::writer::Writer;
 
-/// A registered component of kind `T`.
+/// A registered component of kind `T`; written by [`register!`](crate::register!).
 pub struct Plugin<T: ?Sized + 'static> {
+    /// The name scenes use.
     pub name: &'static str,
     /// One line shown by `epivm plugins`.
     pub description: &'static str,
-    pub params: &'static [ParamSpec],
+    /// The JSON schema of the parameter type (the documentation of its parameters).
+    pub schema: fn() -> schemars::Schema,
+    /// The fields the parameter type's `Deserialize` accepts (compared with `schema` in tests).
+    pub accepted_fields: fn() -> Vec<AcceptedField>,
+    /// Parses the parameters and builds the component.
     pub build: fn(&Params) -> Result<Box<T>, ConfigError>,
+}
+
+impl<T: ?Sized + 'static> Plugin<T> {
+    /// The documented parameters, in declaration order.
+    pub fn params(&self) -> Vec<ParamSpec> {
+        let order: Vec<&str> = (self.accepted_fields)().iter().map(|f| f.name).collect();
+        param_specs(&(self.schema)(), &order)
+    }
 }
 
 inventory::collect!(Plugin<dyn Force>);
@@ -34,16 +48,24 @@ inventory::collect!(Plugin<dyn Writer>);
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PluginKind {
+    /// Builds the initial population.
     Generator,
+    /// An energy and its gradient.
     Force,
+    /// An exact constraint.
     Constraint,
+    /// A constraint or a load at the tissue's boundary.
     BoundaryCondition,
+    /// A hook into the simulation loop.
     Modifier,
+    /// A relaxation or dynamics method.
     Solver,
+    /// An output format.
     Writer,
 }
 
 impl PluginKind {
+    /// The kind's name in scenes and in `epivm plugins`.
     pub fn as_str(self) -> &'static str {
         match self {
             PluginKind::Generator => "generator",
@@ -57,18 +79,47 @@ impl PluginKind {
     }
 }
 
-/// Kind-erased description of a registered plugin.
+/// Kind-erased description of a registered plugin (one entry of `epivm plugins --json`).
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct PluginInfo {
+    /// Its kind.
     pub kind: PluginKind,
+    /// Its registered name.
     pub name: &'static str,
+    /// One line.
     pub description: &'static str,
-    pub params: &'static [ParamSpec],
+    /// Its parameters, from `schema`.
+    pub params: Vec<ParamSpec>,
+    /// The JSON schema of its parameter type.
+    pub schema: schemars::Schema,
+    /// The fields its parameter type's `Deserialize` accepts, with the type each reads.
+    #[serde(skip)]
+    pub accepted_fields: Vec<AcceptedField>,
+}
+
+impl PluginInfo {
+    /// Parses `params` and builds the plugin, dropping it: whether a scene's `params` is accepted.
+    pub fn try_build(&self, params: &Params) -> Result<(), ConfigError> {
+        let name = self.name;
+        match self.kind {
+            PluginKind::Generator => build::<dyn Generator>(name, params, "name").map(drop),
+            PluginKind::Force => build::<dyn Force>(name, params, "name").map(drop),
+            PluginKind::Constraint => build::<dyn Constraint>(name, params, "name").map(drop),
+            PluginKind::BoundaryCondition => {
+                build::<BoundaryCondition>(name, params, "name").map(drop)
+            }
+            PluginKind::Modifier => build::<dyn Modifier>(name, params, "name").map(drop),
+            PluginKind::Solver => build::<dyn Solver>(name, params, "name").map(drop),
+            PluginKind::Writer => build::<dyn Writer>(name, params, "name").map(drop),
+        }
+    }
 }
 
 /// Registry look-ups for one kind of plugin.
 pub trait Registered: 'static {
+    /// The kind.
     const KIND: PluginKind;
+    /// Every registered plugin of this kind, sorted by name.
     fn plugins() -> Vec<&'static Plugin<Self>>;
 }
 
@@ -135,7 +186,9 @@ fn infos<T: Registered + ?Sized>() -> impl Iterator<Item = PluginInfo> {
         kind: T::KIND,
         name: p.name,
         description: p.description,
-        params: p.params,
+        params: p.params(),
+        schema: (p.schema)(),
+        accepted_fields: (p.accepted_fields)(),
     })
 }
 

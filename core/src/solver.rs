@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 
 use crate::error::Diagnosis;
+use crate::register::Named;
 use crate::system::System;
 
 /// The evolving state a solver works on.
@@ -28,9 +29,7 @@ pub struct StepReport {
 }
 
 /// A relaxation or dynamics method.
-pub trait Solver: Send {
-    fn name(&self) -> &str;
-
+pub trait Solver: Named + Send {
     /// Evaluates the initial state (after the constraints were restored).
     fn initialize(
         &mut self,

@@ -8,6 +8,7 @@ use crate::error::EpivmError;
 use crate::mesh::MeshIndex;
 use crate::modifier::CellValues;
 use crate::population::Population;
+use crate::register::Named;
 
 /// One output step.
 pub struct Frame<'a> {
@@ -21,8 +22,7 @@ pub struct Frame<'a> {
 }
 
 /// An output format.
-pub trait Writer: Send {
-    fn name(&self) -> &str;
+pub trait Writer: Named + Send {
     /// Creates what the writer needs in the output folder.
     fn setup(&mut self, output_dir: &Path) -> Result<(), EpivmError>;
     /// Writes one frame; a finished frame must survive a later crash (write atomically).

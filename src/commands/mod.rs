@@ -6,7 +6,9 @@ pub mod bench;
 pub mod bench_kernels;
 /// `epivm bench relax`: every solver to several force tolerances against a reference.
 pub mod bench_relax;
+/// `epivm check`: validate a scene without running it.
 pub mod check;
+/// `epivm plugins`: the registered plugins and their parameters.
 pub mod plugins;
 /// `epivm reproduce fig2|fig3`: the paper's stretching and bending figures.
 pub mod reproduce;

@@ -9,7 +9,8 @@
 use std::path::{Path, PathBuf};
 
 use epivm_core::prelude::*;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::frame::polyhedral_frame;
 use crate::pvd::TimeSeries;
@@ -17,8 +18,9 @@ use crate::vtk_legacy::{write_legacy, LegacyOptions};
 use crate::vtu::write_vtu;
 
 /// Written as a string in scenes (`"vtu"`): RON's untyped values lose bare enum names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(try_from = "String")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
+// `rename_all` names the variants in the schema and in `Serialize` (the shown default).
+#[serde(try_from = "String", rename_all = "lowercase")]
 pub enum VtkFormat {
     Vtu,
     Legacy,
@@ -35,11 +37,15 @@ impl TryFrom<String> for VtkFormat {
     }
 }
 
-#[derive(Debug, Clone, Deserialize)]
+/// The parameters of `vtk`.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-struct VtkParams {
+pub struct VtkParams {
+    /// XML .vtu frames with a .pvd, or legacy .vtk frames with a .vtk.series.
     format: VtkFormat,
+    /// File name prefix.
     prefix: String,
+    /// Legacy format only: ASCII instead of big-endian binary.
     ascii: bool,
 }
 
@@ -86,10 +92,6 @@ fn io(path: &Path, e: impl std::fmt::Display) -> EpivmError {
 }
 
 impl Writer for VtkWriter {
-    fn name(&self) -> &str {
-        "vtk"
-    }
-
     fn setup(&mut self, output_dir: &Path) -> Result<(), EpivmError> {
         self.folder = output_dir.to_path_buf();
         let path = self.collection_path();
@@ -122,23 +124,22 @@ impl Writer for VtkWriter {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Writer> {
-        name: "vtk",
-        description: "polyhedral VTK frames for ParaView (vtu + .pvd by default, or legacy .vtk + .vtk.series), 64-bit, written atomically",
-        params: &[
-            ParamSpec { name: "format", kind: "\"vtu\" | \"legacy\"", default: Some("\"vtu\""), description: "XML .vtu frames with a .pvd, or legacy .vtk frames with a .vtk.series" },
-            ParamSpec { name: "prefix", kind: "string", default: Some("\"tissue\""), description: "file name prefix" },
-            ParamSpec { name: "ascii", kind: "bool", default: Some("false"), description: "legacy format only: ASCII instead of big-endian binary" },
-        ],
-        build: |params| {
-            let p: VtkParams = params.parse()?;
-            if p.prefix.is_empty() || p.prefix.contains(['/', '\\']) {
-                return Err(params.error("prefix", format!("`{}` must be a plain, non-empty file name", p.prefix)));
-            }
-            Ok(Box::new(VtkWriter { params: p, folder: PathBuf::new(), series: None, last_step: None }))
-        },
+impl FromParams for VtkWriter {
+    type Params = VtkParams;
+    fn from_params(p: VtkParams, at: &Params) -> Result<Self, ConfigError> {
+        if p.prefix.is_empty() || p.prefix.contains(['/', '\\']) {
+            return Err(at.error(
+                "prefix",
+                format!("`{}` must be a plain, non-empty file name", p.prefix),
+            ));
+        }
+        Ok(VtkWriter {
+            params: p,
+            folder: PathBuf::new(),
+            series: None,
+            last_step: None,
+        })
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Writer, VtkWriter, "vtk", "polyhedral VTK frames for ParaView (vtu + .pvd by default, or legacy .vtk + .vtk.series), 64-bit, written atomically");

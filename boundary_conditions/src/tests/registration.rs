@@ -30,7 +30,10 @@ fn the_new_conditions_are_registered_with_documented_parameters() {
             .unwrap_or_else(|| panic!("{name} is not registered"));
         assert!(!info.description.is_empty());
         assert_eq!(
-            info.params.iter().map(|p| p.name).collect::<Vec<_>>(),
+            info.params
+                .iter()
+                .map(|p| p.name.as_str())
+                .collect::<Vec<_>>(),
             params
         );
     }

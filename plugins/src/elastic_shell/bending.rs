@@ -7,7 +7,7 @@ use epivm_core::geometry::face::{unit_normal, unit_normal_directional_gradient};
 use epivm_core::prelude::*;
 
 use super::topology::{hinges, outward_triangles};
-use super::{property, NoParams, RIGIDITY};
+use super::{property, RIGIDITY};
 
 type V3 = Vector3<f64>;
 
@@ -48,10 +48,6 @@ pub fn bending_energy(
 }
 
 impl Force for DihedralBending {
-    fn name(&self) -> &str {
-        "dihedral_bending"
-    }
-
     fn setup(&mut self, population: &Population, index: &MeshIndex) -> Result<(), ConfigError> {
         let (triangles, cells) = outward_triangles(index).map_err(|f| {
             ConfigError::new(
@@ -88,19 +84,14 @@ impl Force for DihedralBending {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Force> {
-        name: "dihedral_bending",
-        description: "dihedral bending rigidity * sum (1 - n_I . n_J) over pairs of triangles sharing an edge (Seung-Nelson)",
-        params: &[],
-        build: |params| {
-            params.parse::<NoParams>()?;
-            Ok(Box::new(DihedralBending::default()))
-        },
+impl FromParams for DihedralBending {
+    type Params = NoParams;
+    fn from_params(_: NoParams, _: &Params) -> Result<Self, ConfigError> {
+        Ok(Self::default())
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Force, DihedralBending, "dihedral_bending", "dihedral bending rigidity * sum (1 - n_I . n_J) over pairs of triangles sharing an edge (Seung-Nelson)");
 
 #[cfg(test)]
 mod tests {

@@ -8,6 +8,7 @@ use epivm_core::geometry::cell_volume;
 use epivm_core::prelude::*;
 use epivm_core::rng::SplitMix64;
 use epivm_core::simulation::TARGET_VOLUME;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::topology::edges;
@@ -17,16 +18,22 @@ use crate::generators::caspar_klug::{icosadeltahedral_points, spherical_delaunay
 /// Largest triangulation number accepted from a scene (~10⁵ vertices).
 const MAX_SCENE_T: i64 = 10_000;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TriangulatedShell {
+    /// Caspar-Klug index h.
+    #[schemars(example = 3)]
     pub h: i64,
+    /// Caspar-Klug index k.
     #[serde(default)]
     pub k: i64,
+    /// Spring constant epsilon (Y = 2 epsilon / sqrt 3)
     #[serde(default = "one")]
     pub stiffness: f64,
+    /// Dihedral bending constant (kappa = sqrt 3 rigidity / 2)
     #[serde(default = "one")]
     pub rigidity: f64,
+    /// Seeded random vertex displacement, in units of the mean edge.
     #[serde(default)]
     pub noise: f64,
 }
@@ -100,10 +107,6 @@ impl TriangulatedShell {
 }
 
 impl Generator for TriangulatedShell {
-    fn name(&self) -> &str {
-        "triangulated_shell"
-    }
-
     fn generate(&self, seed: u64) -> Result<Population, ConfigError> {
         let geometry = shell_geometry(self.h as u32, self.k as u32)
             .map_err(|e| ConfigError::new("generator.params", e))?;
@@ -143,26 +146,15 @@ impl Generator for TriangulatedShell {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Generator> {
-        name: "triangulated_shell",
-        description: "closed triangulated elastic shell on the Caspar-Klug (h, k) points, 10T+2 vertices and 20T triangles, mean edge 1, as one cell",
-        params: &[
-            ParamSpec { name: "h", kind: "u32", default: None, description: "Caspar-Klug index h" },
-            ParamSpec { name: "k", kind: "u32", default: Some("0"), description: "Caspar-Klug index k" },
-            ParamSpec { name: "stiffness", kind: "f64", default: Some("1.0"), description: "spring constant epsilon (Y = 2 epsilon / sqrt 3)" },
-            ParamSpec { name: "rigidity", kind: "f64", default: Some("1.0"), description: "dihedral bending constant (kappa = sqrt 3 rigidity / 2)" },
-            ParamSpec { name: "noise", kind: "f64", default: Some("0.0"), description: "seeded random vertex displacement, in units of the mean edge" },
-        ],
-        build: |params| {
-            let shell: TriangulatedShell = params.parse()?;
-            shell.validate(params)?;
-            Ok(Box::new(shell))
-        },
+impl FromParams for TriangulatedShell {
+    type Params = Self;
+    fn from_params(p: Self, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(p)
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Generator, TriangulatedShell, "triangulated_shell", "closed triangulated elastic shell on the Caspar-Klug (h, k) points, 10T+2 vertices and 20T triangles, mean edge 1, as one cell");
 
 #[cfg(test)]
 mod tests {

@@ -27,7 +27,6 @@ pub mod topology;
 pub use reference::reference_scene;
 
 use epivm_core::prelude::*;
-use serde::Deserialize;
 
 /// Per-cell spring constant ε.
 pub const STIFFNESS: &str = "stiffness";
@@ -45,10 +44,6 @@ pub fn youngs_modulus(stiffness: f64) -> f64 {
 pub fn bending_rigidity(rigidity: f64) -> f64 {
     3f64.sqrt() * rigidity / 2.0
 }
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct NoParams {}
 
 /// A per-cell property column; a cell without it is an error naming the force that needs it.
 pub(crate) fn property(

@@ -9,7 +9,7 @@
 
 use epivm_core::prelude::*;
 
-use super::{bending_rigidity, youngs_modulus, NoParams, RIGIDITY, STIFFNESS};
+use super::{bending_rigidity, youngs_modulus, RIGIDITY, STIFFNESS};
 
 /// The observables modifier (no parameters).
 #[derive(Debug, Clone, Default)]
@@ -53,10 +53,6 @@ pub fn defect_radius_excess(index: &MeshIndex, positions: &[Vector3<f64>]) -> Op
 }
 
 impl Modifier for TriangulatedShellObservables {
-    fn name(&self) -> &str {
-        "triangulated_shell_observables"
-    }
-
     fn at_end(&mut self, context: &StepContext, summary: &mut Summary) {
         let (mean_radius, asphericity) = vertex_asphericity(context.positions);
         let mean = |name| {
@@ -82,19 +78,14 @@ impl Modifier for TriangulatedShellObservables {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Modifier> {
-        name: "triangulated_shell_observables",
-        description: "asphericity over vertices, mean radius, Y = 2 stiffness/sqrt 3, kappa = sqrt 3 rigidity/2 and FvK number of a triangulated shell (summary)",
-        params: &[],
-        build: |params| {
-            params.parse::<NoParams>()?;
-            Ok(Box::new(TriangulatedShellObservables))
-        },
+impl FromParams for TriangulatedShellObservables {
+    type Params = NoParams;
+    fn from_params(_: NoParams, _: &Params) -> Result<Self, ConfigError> {
+        Ok(TriangulatedShellObservables)
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Modifier, TriangulatedShellObservables, "triangulated_shell_observables", "asphericity over vertices, mean radius, Y = 2 stiffness/sqrt 3, kappa = sqrt 3 rigidity/2 and FvK number of a triangulated shell (summary)");
 
 #[cfg(test)]
 mod tests {

@@ -6,7 +6,7 @@
 use epivm_core::prelude::*;
 
 use super::topology::{edges, outward_triangles};
-use super::{property, NoParams, REST_LENGTH, STIFFNESS};
+use super::{property, REST_LENGTH, STIFFNESS};
 
 type V3 = Vector3<f64>;
 
@@ -42,10 +42,6 @@ pub fn spring_energy(
 }
 
 impl Force for HarmonicSprings {
-    fn name(&self) -> &str {
-        "harmonic_springs"
-    }
-
     fn setup(&mut self, population: &Population, index: &MeshIndex) -> Result<(), ConfigError> {
         let (triangles, cells) = outward_triangles(index).map_err(|f| {
             ConfigError::new(
@@ -88,19 +84,14 @@ impl Force for HarmonicSprings {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Force> {
-        name: "harmonic_springs",
-        description: "harmonic springs (stiffness/2)(|r_i - r_j| - a)^2 on every edge of a triangulated surface, one rest length a",
-        params: &[],
-        build: |params| {
-            params.parse::<NoParams>()?;
-            Ok(Box::new(HarmonicSprings::default()))
-        },
+impl FromParams for HarmonicSprings {
+    type Params = NoParams;
+    fn from_params(_: NoParams, _: &Params) -> Result<Self, ConfigError> {
+        Ok(Self::default())
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Force, HarmonicSprings, "harmonic_springs", "harmonic springs (stiffness/2)(|r_i - r_j| - a)^2 on every edge of a triangulated surface, one rest length a");
 
 #[cfg(test)]
 mod tests {

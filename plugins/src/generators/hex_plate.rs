@@ -13,6 +13,7 @@
 use std::collections::HashMap;
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::prism_layer::{build_prism_layer, perturb, validate_tensions, PolygonNetwork};
@@ -20,21 +21,28 @@ use super::prism_layer::{build_prism_layer, perturb, validate_tensions, PolygonN
 /// ζ = 3√3/2: area of a regular hexagon of unit edge.
 pub const ZETA: f64 = 2.598_076_211_353_316;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HexPlate {
+    /// Cells along x (L_x = sqrt(3) nx s)
+    #[schemars(example = 4)]
     pub nx: i64,
+    /// Cells along y (L_y = 3/2 ny s)
+    #[schemars(example = 4)]
     pub ny: i64,
+    /// Apical tension Gamma_a.
     #[serde(default = "one")]
     pub gamma_apical: f64,
+    /// Basal tension Gamma_b.
     #[serde(default = "one")]
     pub gamma_basal: f64,
+    /// Lateral tension Gamma_l.
     #[serde(default = "one")]
     pub gamma_lateral: f64,
-    /// Random displacement of every vertex, uniform in [−noise, noise]·s per coordinate (seeded).
+    /// Seeded random vertex displacement, in units of the edge length s.
     #[serde(default)]
     pub noise: f64,
-    /// Amplitude of the initial half-wave deflection, in units of the cell height h.
+    /// Initial mid-plane deflection A0 h cos(pi x/L_x) cos(pi y/L_y) about the centre, A0 in units of the cell height h (> 0: towards the apical side); a buckling seed.
     #[serde(default)]
     pub deflection: f64,
 }
@@ -175,10 +183,6 @@ impl HexPlate {
 }
 
 impl Generator for HexPlate {
-    fn name(&self) -> &str {
-        "hex_plate"
-    }
-
     fn generate(&self, seed: u64) -> Result<Population, ConfigError> {
         let mut network = self.network();
         self.deflect(&mut network);
@@ -188,28 +192,15 @@ impl Generator for HexPlate {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Generator> {
-        name: "hex_plate",
-        description: "flat (nx, ny) plate of regular hexagonal prisms at the reference edge s_min and height h = 1/(zeta s^2)",
-        params: &[
-            ParamSpec { name: "nx", kind: "u32", default: None, description: "cells along x (L_x = sqrt(3) nx s)" },
-            ParamSpec { name: "ny", kind: "u32", default: None, description: "cells along y (L_y = 3/2 ny s)" },
-            ParamSpec { name: "gamma_apical", kind: "f64", default: Some("1.0"), description: "apical tension Gamma_a" },
-            ParamSpec { name: "gamma_basal", kind: "f64", default: Some("1.0"), description: "basal tension Gamma_b" },
-            ParamSpec { name: "gamma_lateral", kind: "f64", default: Some("1.0"), description: "lateral tension Gamma_l" },
-            ParamSpec { name: "noise", kind: "f64", default: Some("0.0"), description: "seeded random vertex displacement, in units of the edge length s" },
-            ParamSpec { name: "deflection", kind: "f64", default: Some("0.0"), description: "initial mid-plane deflection A0 h cos(pi x/L_x) cos(pi y/L_y) about the centre, A0 in units of the cell height h (> 0: towards the apical side); a buckling seed" },
-        ],
-        build: |params| {
-            let plate: HexPlate = params.parse()?;
-            plate.validate(params)?;
-            Ok(Box::new(plate))
-        },
+impl FromParams for HexPlate {
+    type Params = Self;
+    fn from_params(p: Self, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(p)
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Generator, HexPlate, "hex_plate", "flat (nx, ny) plate of regular hexagonal prisms at the reference edge s_min and height h = 1/(zeta s^2)");
 
 #[cfg(test)]
 mod tests {

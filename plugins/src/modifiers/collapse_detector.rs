@@ -9,13 +9,14 @@
 //! `min_basal_area_fraction`; the flag `collapsed` goes to VTK cell data; `action: "stop"` ends the run with a diagnosis.
 
 use epivm_core::geometry::area;
-use epivm_core::inventory;
 use epivm_core::prelude::*;
-use serde::Deserialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// Written as a string in scenes (`"continue"`): RON's untyped values lose bare enum names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(try_from = "String")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
+// `rename_all` names the variants in the schema and in `Serialize` (the shown default).
+#[serde(try_from = "String", rename_all = "lowercase")]
 pub enum CollapseAction {
     Continue,
     Stop,
@@ -34,11 +35,15 @@ impl TryFrom<String> for CollapseAction {
     }
 }
 
-#[derive(Debug, Clone, Deserialize)]
+/// The parameters of `collapse_detector`.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-struct CollapseParams {
+pub struct CollapseParams {
+    /// Collapse when an apical/basal face falls below this fraction of its initial area.
     area_fraction: f64,
+    /// Short edge when an edge falls below this fraction of the initial mean apical/basal edge.
     edge_fraction: f64,
+    /// What a detected event does to the run.
     action: CollapseAction,
 }
 
@@ -157,10 +162,6 @@ impl CollapseDetector {
 }
 
 impl Modifier for CollapseDetector {
-    fn name(&self) -> &str {
-        "collapse_detector"
-    }
-
     fn after_step(&mut self, context: &StepContext) -> Result<(), Diagnosis> {
         let (index, x) = (context.index, context.positions);
         if self.initial_areas.len() != index.cell_count() {
@@ -234,26 +235,22 @@ impl Modifier for CollapseDetector {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Modifier> {
-        name: "collapse_detector",
-        description: "flags membrane collapse (apical/basal area) and vanishing edges as summary events and a `collapsed` cell flag; can stop the run",
-        params: &[
-            ParamSpec { name: "area_fraction", kind: "f64", default: Some("0.05"), description: "collapse when an apical/basal face falls below this fraction of its initial area" },
-            ParamSpec { name: "edge_fraction", kind: "f64", default: Some("0.05"), description: "short edge when an edge falls below this fraction of the initial mean apical/basal edge" },
-            ParamSpec { name: "action", kind: "\"continue\" | \"stop\"", default: Some("\"continue\""), description: "what a detected event does to the run" },
-        ],
-        build: |params| {
-            let p: CollapseParams = params.parse()?;
-            for (name, v) in [("area_fraction", p.area_fraction), ("edge_fraction", p.edge_fraction)] {
-                if !(v.is_finite() && (0.0..1.0).contains(&v)) {
-                    return Err(params.error(name, format!("must lie in [0, 1), got {v}")));
-                }
+impl FromParams for CollapseDetector {
+    type Params = CollapseParams;
+    fn from_params(p: CollapseParams, at: &Params) -> Result<Self, ConfigError> {
+        for (name, v) in [
+            ("area_fraction", p.area_fraction),
+            ("edge_fraction", p.edge_fraction),
+        ] {
+            if !(v.is_finite() && (0.0..1.0).contains(&v)) {
+                return Err(at.error(name, format!("must lie in [0, 1), got {v}")));
             }
-            Ok(Box::new(CollapseDetector::new(p)))
-        },
+        }
+        Ok(CollapseDetector::new(p))
     }
 }
+
+epivm_core::register!(Modifier, CollapseDetector, "collapse_detector", "flags membrane collapse (apical/basal area) and vanishing edges as summary events and a `collapsed` cell flag; can stop the run");
 
 #[cfg(test)]
 mod tests {

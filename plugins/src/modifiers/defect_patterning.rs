@@ -5,6 +5,7 @@
 
 use epivm_core::mesh::defect_cells;
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use crate::vertex_model::properties::{GAMMA_APICAL, GAMMA_BASAL};
@@ -12,12 +13,13 @@ use crate::vertex_model::properties::{GAMMA_APICAL, GAMMA_BASAL};
 /// Per-cell flag (1 for patterned cells, 0 otherwise).
 pub const PATTERNED: &str = "patterned";
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DefectPatterning {
-    /// ΔΓ = Γa − Γb on the patterned cells.
+    /// Gamma_a - Gamma_b on patterned cells.
+    #[schemars(example = 0.2)]
     pub delta_gamma: f64,
-    /// 0: defects only; 1: defects and their nearest neighbours (the paper's choice); ...
+    /// Neighbour rings around each defect that are patterned too.
     #[serde(default = "one")]
     pub ring_depth: usize,
 }
@@ -27,10 +29,6 @@ fn one() -> usize {
 }
 
 impl Modifier for DefectPatterning {
-    fn name(&self) -> &str {
-        "defect_patterning"
-    }
-
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
         let index = MeshIndex::build(&population.mesh);
         let graph = NeighbourGraph::build(&index);
@@ -65,25 +63,17 @@ impl Modifier for DefectPatterning {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Modifier> {
-        name: "defect_patterning",
-        description: "apico-basal tension asymmetry dGamma = Ga - Gb (sum unchanged) on defect cells and their neighbours up to ring_depth",
-        params: &[
-            ParamSpec { name: "delta_gamma", kind: "f64", default: None, description: "Gamma_a - Gamma_b on patterned cells" },
-            ParamSpec { name: "ring_depth", kind: "u32", default: Some("1"), description: "neighbour rings around each defect that are patterned too" },
-        ],
-        build: |params| {
-            let p: DefectPatterning = params.parse()?;
-            if !p.delta_gamma.is_finite() {
-                return Err(params.error("delta_gamma", "must be finite"));
-            }
-            Ok(Box::new(p))
-        },
+impl FromParams for DefectPatterning {
+    type Params = Self;
+    fn from_params(p: Self, at: &Params) -> Result<Self, ConfigError> {
+        if !p.delta_gamma.is_finite() {
+            return Err(at.error("delta_gamma", "must be finite"));
+        }
+        Ok(p)
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Modifier, DefectPatterning, "defect_patterning", "apico-basal tension asymmetry dGamma = Ga - Gb (sum unchanged) on defect cells and their neighbours up to ring_depth");
 
 #[cfg(test)]
 mod tests {

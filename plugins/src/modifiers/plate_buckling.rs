@@ -23,7 +23,6 @@
 
 use epivm_core::geometry::cell_vertex_mean;
 use epivm_core::prelude::*;
-use serde::Deserialize;
 
 type V3 = Vector3<f64>;
 
@@ -42,10 +41,6 @@ pub struct PlateBuckling {
     /// The outermost (supported) nodes.
     supports: Vec<Node>,
 }
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NoParams {}
 
 /// Per-cell values and the plate's summary.
 #[derive(Debug, Clone, PartialEq)]
@@ -198,10 +193,6 @@ impl PlateBuckling {
 }
 
 impl Modifier for PlateBuckling {
-    fn name(&self) -> &str {
-        "plate_buckling"
-    }
-
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
         let index = MeshIndex::build(&population.mesh);
         self.prepare(&index, &index.gather_positions(&population.mesh))
@@ -242,19 +233,14 @@ impl Modifier for PlateBuckling {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Modifier> {
-        name: "plate_buckling",
-        description: "mid-plane deflection amplitude (half-wave mode), cell heights and support residual of a simply supported rectangular plate (summary and cell data)",
-        params: &[],
-        build: |params| {
-            let _: NoParams = params.parse()?;
-            Ok(Box::new(PlateBuckling::default()))
-        },
+impl FromParams for PlateBuckling {
+    type Params = NoParams;
+    fn from_params(_: NoParams, _: &Params) -> Result<Self, ConfigError> {
+        Ok(Self::default())
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Modifier, PlateBuckling, "plate_buckling", "mid-plane deflection amplitude (half-wave mode), cell heights and support residual of a simply supported rectangular plate (summary and cell data)");
 
 #[cfg(test)]
 mod tests {

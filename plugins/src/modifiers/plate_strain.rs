@@ -23,7 +23,6 @@
 
 use epivm_core::geometry::{area, cell_vertex_mean};
 use epivm_core::prelude::*;
-use serde::Deserialize;
 
 use crate::theory::ZETA;
 
@@ -42,10 +41,6 @@ pub struct PlateStrain {
     initial_lengths: (f64, f64),
     initial_area: f64,
 }
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NoParams {}
 
 /// Σ_cells the area of the polygon of the lateral-edge centres of the cell's apical face.
 pub fn midplane_area(index: &MeshIndex, x: &[V3]) -> f64 {
@@ -161,10 +156,6 @@ impl PlateStrain {
 }
 
 impl Modifier for PlateStrain {
-    fn name(&self) -> &str {
-        "plate_strain"
-    }
-
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
         let index = MeshIndex::build(&population.mesh);
         self.prepare(&index, &index.gather_positions(&population.mesh))
@@ -199,19 +190,14 @@ impl Modifier for PlateStrain {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Modifier> {
-        name: "plate_strain",
-        description: "strains from the edge nodes of a rectangular plate, its mid-plane area and energy per initial mid-plane area (summary)",
-        params: &[],
-        build: |params| {
-            let _: NoParams = params.parse()?;
-            Ok(Box::new(PlateStrain::default()))
-        },
+impl FromParams for PlateStrain {
+    type Params = NoParams;
+    fn from_params(_: NoParams, _: &Params) -> Result<Self, ConfigError> {
+        Ok(Self::default())
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Modifier, PlateStrain, "plate_strain", "strains from the edge nodes of a rectangular plate, its mid-plane area and energy per initial mid-plane area (summary)");
 
 #[cfg(test)]
 mod tests {

@@ -11,6 +11,7 @@
 use epivm_core::geometry::{area, cell_centre_of_mass, centroid};
 use epivm_core::mesh::cell_sides;
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use crate::theory::bending::bending_rigidity;
@@ -18,10 +19,10 @@ use crate::theory::stretching::young_modulus;
 use crate::theory::DEFAULT_K_C;
 use crate::vertex_model::properties::{GAMMA_APICAL, GAMMA_BASAL};
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ShellObservables {
-    /// Non-affinity correction of κ used for the FvK number.
+    /// Non-affinity correction of kappa for the FvK number.
     pub k_c: f64,
 }
 
@@ -78,10 +79,6 @@ pub fn cell_heights(index: &MeshIndex, positions: &[Vector3<f64>]) -> Vec<f64> {
 }
 
 impl Modifier for ShellObservables {
-    fn name(&self) -> &str {
-        "shell_observables"
-    }
-
     fn cell_data(&self, context: &StepContext) -> CellData {
         let shape = shell_shape(context.index, context.positions);
         vec![
@@ -128,20 +125,15 @@ impl Modifier for ShellObservables {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Modifier> {
-        name: "shell_observables",
-        description: "asphericity, mean radius, FvK number and pentagon count of a closed shell (summary), cell centres/radii/heights (VTK)",
-        params: &[ParamSpec { name: "k_c", kind: "f64", default: Some("1.26"), description: "non-affinity correction of kappa for the FvK number" }],
-        build: |params| {
-            let p: ShellObservables = params.parse()?;
-            params.require_positive("k_c", p.k_c)?;
-            Ok(Box::new(p))
-        },
+impl FromParams for ShellObservables {
+    type Params = Self;
+    fn from_params(p: Self, at: &Params) -> Result<Self, ConfigError> {
+        at.require_positive("k_c", p.k_c)?;
+        Ok(p)
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Modifier, ShellObservables, "shell_observables", "asphericity, mean radius, FvK number and pentagon count of a closed shell (summary), cell centres/radii/heights (VTK)");
 
 #[cfg(test)]
 mod tests {

@@ -16,6 +16,7 @@
 //! stops with a diagnosis.
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::{require_below, Measured};
@@ -23,16 +24,24 @@ use super::step_check::restore_and_check;
 
 type V3 = Vector3<f64>;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct AdaptiveEulerParams {
+    /// Initial time step.
     pub dt: f64,
+    /// Stop with a diagnosis when rejections shrink dt below this.
     pub dt_min: f64,
+    /// Largest time step.
     pub dt_max: f64,
+    /// Largest accepted local error (Euler vs Heun) relative to the largest vertex displacement of the step.
     pub tolerance: f64,
+    /// Safety factor of the step-size controller (in (0, 1])
     pub safety: f64,
+    /// Largest growth of dt per step (at least 1)
     pub grow_limit: f64,
+    /// Smallest shrink factor of dt per step (in (0, 1))
     pub shrink_limit: f64,
+    /// Reject steps raising E by more than this fraction of max(|E|, 1)
     pub energy_rise_tolerance: f64,
 }
 
@@ -112,10 +121,6 @@ fn local_error(dt: f64, f0: &[V3], f1: &[V3]) -> f64 {
 }
 
 impl Solver for AdaptiveEuler {
-    fn name(&self) -> &str {
-        "adaptive_euler"
-    }
-
     fn initialize(
         &mut self,
         system: &mut System,
@@ -193,29 +198,15 @@ impl Solver for AdaptiveEuler {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Solver> {
-        name: "adaptive_euler",
-        description: "overdamped forward Euler with an embedded Heun error estimate and step-size control (one gradient per accepted step)",
-        params: &[
-            ParamSpec { name: "dt", kind: "f64", default: Some("0.1"), description: "initial time step" },
-            ParamSpec { name: "dt_min", kind: "f64", default: Some("1e-8"), description: "stop with a diagnosis when rejections shrink dt below this" },
-            ParamSpec { name: "dt_max", kind: "f64", default: Some("10.0"), description: "largest time step" },
-            ParamSpec { name: "tolerance", kind: "f64", default: Some("0.25"), description: "largest accepted local error (Euler vs Heun) relative to the largest vertex displacement of the step" },
-            ParamSpec { name: "safety", kind: "f64", default: Some("0.9"), description: "safety factor of the step-size controller (in (0, 1])" },
-            ParamSpec { name: "grow_limit", kind: "f64", default: Some("2.0"), description: "largest growth of dt per step (at least 1)" },
-            ParamSpec { name: "shrink_limit", kind: "f64", default: Some("0.2"), description: "smallest shrink factor of dt per step (in (0, 1))" },
-            ParamSpec { name: "energy_rise_tolerance", kind: "f64", default: Some("1e-10"), description: "reject steps raising E by more than this fraction of max(|E|, 1)" },
-        ],
-        build: |params| {
-            let p: AdaptiveEulerParams = params.parse()?;
-            p.validate(params)?;
-            Ok(Box::new(AdaptiveEuler::new(p)))
-        },
+impl FromParams for AdaptiveEuler {
+    type Params = AdaptiveEulerParams;
+    fn from_params(p: AdaptiveEulerParams, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(AdaptiveEuler::new(p))
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Solver, AdaptiveEuler, "adaptive_euler", "overdamped forward Euler with an embedded Heun error estimate and step-size control (one gradient per accepted step)");
 
 #[cfg(test)]
 mod tests {

@@ -13,6 +13,7 @@
 //! v = 0 and α = `alpha_start`; below `dt_stop` the run stops. `time` counts iterations.
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::{axpy, dot, require_below, Measured};
@@ -20,19 +21,30 @@ use super::step_check::restore_and_check;
 
 type V3 = Vector3<f64>;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct FireParams {
+    /// Initial time step (unit masses)
     pub dt: f64,
+    /// Largest time step.
     pub dt_max: f64,
+    /// P <= 0 does not shrink the step below this.
     pub dt_min: f64,
+    /// Steps with P > 0 before dt may grow.
     pub n_delay: usize,
+    /// Dt growth factor (at least 1)
     pub f_inc: f64,
+    /// Dt shrink factor on P <= 0 (in (0, 1))
     pub f_dec: f64,
+    /// Mixing parameter after a P <= 0 step (in (0, 1])
     pub alpha_start: f64,
+    /// Mixing decay factor (in (0, 1])
     pub f_alpha: f64,
+    /// Stop after this many P <= 0 steps in a row (N_P<0,max)
     pub max_uphill: usize,
+    /// P <= 0 in the first n_delay steps keeps dt and alpha.
     pub initial_delay: bool,
+    /// Stop with a diagnosis when rejections shrink dt below this.
     pub dt_stop: f64,
 }
 
@@ -153,10 +165,6 @@ impl Fire {
 }
 
 impl Solver for Fire {
-    fn name(&self) -> &str {
-        "fire"
-    }
-
     fn initialize(
         &mut self,
         system: &mut System,
@@ -225,32 +233,15 @@ impl Solver for Fire {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Solver> {
-        name: "fire",
-        description: "FIRE 2.0 minimiser (inertial, semi-implicit Euler) with projected velocities and step rejection",
-        params: &[
-            ParamSpec { name: "dt", kind: "f64", default: Some("0.3"), description: "initial time step (unit masses)" },
-            ParamSpec { name: "dt_max", kind: "f64", default: Some("3.0"), description: "largest time step" },
-            ParamSpec { name: "dt_min", kind: "f64", default: Some("0.006"), description: "P <= 0 does not shrink the step below this" },
-            ParamSpec { name: "n_delay", kind: "u32", default: Some("20"), description: "steps with P > 0 before dt may grow" },
-            ParamSpec { name: "f_inc", kind: "f64", default: Some("1.1"), description: "dt growth factor (at least 1)" },
-            ParamSpec { name: "f_dec", kind: "f64", default: Some("0.5"), description: "dt shrink factor on P <= 0 (in (0, 1))" },
-            ParamSpec { name: "alpha_start", kind: "f64", default: Some("0.25"), description: "mixing parameter after a P <= 0 step (in (0, 1])" },
-            ParamSpec { name: "f_alpha", kind: "f64", default: Some("0.99"), description: "mixing decay factor (in (0, 1])" },
-            ParamSpec { name: "max_uphill", kind: "u32", default: Some("2000"), description: "stop after this many P <= 0 steps in a row (N_P<0,max)" },
-            ParamSpec { name: "initial_delay", kind: "bool", default: Some("true"), description: "P <= 0 in the first n_delay steps keeps dt and alpha" },
-            ParamSpec { name: "dt_stop", kind: "f64", default: Some("1e-8"), description: "stop with a diagnosis when rejections shrink dt below this" },
-        ],
-        build: |params| {
-            let p: FireParams = params.parse()?;
-            p.validate(params)?;
-            Ok(Box::new(Fire::new(p)))
-        },
+impl FromParams for Fire {
+    type Params = FireParams;
+    fn from_params(p: FireParams, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(Fire::new(p))
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Solver, Fire, "fire", "FIRE 2.0 minimiser (inertial, semi-implicit Euler) with projected velocities and step rejection");
 
 #[cfg(test)]
 mod tests {

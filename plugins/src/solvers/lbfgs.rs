@@ -14,6 +14,7 @@
 use std::collections::VecDeque;
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::{axpy, difference, dot, require_below, Measured};
@@ -21,14 +22,20 @@ use super::step_check::restore_and_check;
 
 type V3 = Vector3<f64>;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct LbfgsParams {
+    /// Number of stored (s, y) pairs.
     pub memory: usize,
+    /// H0 = initial_step I until the first curvature pair.
     pub initial_step: f64,
+    /// Largest vertex displacement of the first trial point.
     pub max_step: f64,
+    /// Sufficient-decrease constant c1 (in (0, 0.5))
     pub armijo: f64,
+    /// Halvings of the step before the search fails.
     pub max_backtracks: usize,
+    /// Energy rise, relative to max(|E|, 1), forgiven as round-off.
     pub energy_noise: f64,
 }
 
@@ -179,10 +186,6 @@ impl Lbfgs {
 }
 
 impl Solver for Lbfgs {
-    fn name(&self) -> &str {
-        "lbfgs"
-    }
-
     fn initialize(
         &mut self,
         system: &mut System,
@@ -228,27 +231,15 @@ impl Solver for Lbfgs {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Solver> {
-        name: "lbfgs",
-        description: "limited-memory BFGS on the constraint manifold: projected two-loop direction, Armijo backtracking with restoration",
-        params: &[
-            ParamSpec { name: "memory", kind: "u32", default: Some("10"), description: "number of stored (s, y) pairs" },
-            ParamSpec { name: "initial_step", kind: "f64", default: Some("0.1"), description: "H0 = initial_step I until the first curvature pair" },
-            ParamSpec { name: "max_step", kind: "f64", default: Some("0.1"), description: "largest vertex displacement of the first trial point" },
-            ParamSpec { name: "armijo", kind: "f64", default: Some("1e-4"), description: "sufficient-decrease constant c1 (in (0, 0.5))" },
-            ParamSpec { name: "max_backtracks", kind: "u32", default: Some("30"), description: "halvings of the step before the search fails" },
-            ParamSpec { name: "energy_noise", kind: "f64", default: Some("1e-13"), description: "energy rise, relative to max(|E|, 1), forgiven as round-off" },
-        ],
-        build: |params| {
-            let p: LbfgsParams = params.parse()?;
-            p.validate(params)?;
-            Ok(Box::new(Lbfgs::new(p)))
-        },
+impl FromParams for Lbfgs {
+    type Params = LbfgsParams;
+    fn from_params(p: LbfgsParams, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(Lbfgs::new(p))
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Solver, Lbfgs, "lbfgs", "limited-memory BFGS on the constraint manifold: projected two-loop direction, Armijo backtracking with restoration");
 
 #[cfg(test)]
 mod tests {

@@ -15,6 +15,7 @@ use epivm_core::hessian::TangentHessian;
 use epivm_core::lanczos::LanczosOptions;
 use epivm_core::prelude::*;
 use epivm_core::stability::lowest_modes;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::{dot, require_below};
@@ -23,19 +24,30 @@ use super::step_check::restore_and_check;
 
 type V3 = Vector3<f64>;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct NewtonParams {
+    /// Initial trust-region radius (2-norm of the step over all vertices)
     pub initial_radius: f64,
+    /// Largest trust-region radius.
     pub max_radius: f64,
+    /// Largest vertex displacement of one step.
     pub max_step: f64,
+    /// CG iterations per step (2 gradient evaluations each)
     pub max_cg_iterations: usize,
+    /// CG stops at |Hp + g| <= min(forcing, sqrt|g|) |g| (in (0, 1))
     pub forcing: f64,
+    /// Smallest actual/predicted decrease accepted (in (0, 0.25))
     pub accept_ratio: f64,
+    /// Rejected trials in one step before the run stops.
     pub max_rejections: usize,
+    /// Energy change, relative to max(|E|, 1), treated as round-off.
     pub energy_noise: f64,
+    /// Lowest constrained-Hessian eigenvalues reported at the end (0: none)
     pub modes: usize,
+    /// Lanczos residual bound relative to the spectrum's scale.
     pub mode_tolerance: f64,
+    /// Most Lanczos vectors (each one Hessian product)
     pub max_lanczos_iterations: usize,
 }
 
@@ -136,10 +148,6 @@ impl Newton {
 }
 
 impl Solver for Newton {
-    fn name(&self) -> &str {
-        "newton"
-    }
-
     fn initialize(
         &mut self,
         system: &mut System,
@@ -279,32 +287,15 @@ impl Solver for Newton {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Solver> {
-        name: "newton",
-        description: "trust-region Newton-Krylov on the constraint manifold (Steihaug CG on finite-difference Hessian products, escapes saddles); reports the lowest Hessian eigenvalues",
-        params: &[
-            ParamSpec { name: "initial_radius", kind: "f64", default: Some("1.0"), description: "initial trust-region radius (2-norm of the step over all vertices)" },
-            ParamSpec { name: "max_radius", kind: "f64", default: Some("100.0"), description: "largest trust-region radius" },
-            ParamSpec { name: "max_step", kind: "f64", default: Some("0.2"), description: "largest vertex displacement of one step" },
-            ParamSpec { name: "max_cg_iterations", kind: "u32", default: Some("300"), description: "CG iterations per step (2 gradient evaluations each)" },
-            ParamSpec { name: "forcing", kind: "f64", default: Some("0.5"), description: "CG stops at |Hp + g| <= min(forcing, sqrt|g|) |g| (in (0, 1))" },
-            ParamSpec { name: "accept_ratio", kind: "f64", default: Some("1e-3"), description: "smallest actual/predicted decrease accepted (in (0, 0.25))" },
-            ParamSpec { name: "max_rejections", kind: "u32", default: Some("30"), description: "rejected trials in one step before the run stops" },
-            ParamSpec { name: "energy_noise", kind: "f64", default: Some("1e-13"), description: "energy change, relative to max(|E|, 1), treated as round-off" },
-            ParamSpec { name: "modes", kind: "u32", default: Some("3"), description: "lowest constrained-Hessian eigenvalues reported at the end (0: none)" },
-            ParamSpec { name: "mode_tolerance", kind: "f64", default: Some("1e-8"), description: "Lanczos residual bound relative to the spectrum's scale" },
-            ParamSpec { name: "max_lanczos_iterations", kind: "u32", default: Some("1500"), description: "most Lanczos vectors (each one Hessian product)" },
-        ],
-        build: |params| {
-            let p: NewtonParams = params.parse()?;
-            p.validate(params)?;
-            Ok(Box::new(Newton::new(p)))
-        },
+impl FromParams for Newton {
+    type Params = NewtonParams;
+    fn from_params(p: NewtonParams, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(Newton::new(p))
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Solver, Newton, "newton", "trust-region Newton-Krylov on the constraint manifold (Steihaug CG on finite-difference Hessian products, escapes saddles); reports the lowest Hessian eigenvalues");
 
 #[cfg(test)]
 mod tests {

@@ -6,16 +6,19 @@
 
 use epivm_core::geometry::quality::first_inverted_face;
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::step_check::restore_and_check;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct EulerParams {
+    /// Time step (the paper uses 0.1)
     pub dt: f64,
+    /// Stop with a diagnosis when rejections shrink dt below this.
     pub dt_min: f64,
-    /// Reject a step that raises the energy by more than this fraction of |E|.
+    /// Reject steps raising E by more than this fraction of |E|.
     pub energy_rise_tolerance: f64,
 }
 
@@ -77,10 +80,6 @@ impl OverdampedEuler {
 }
 
 impl Solver for OverdampedEuler {
-    fn name(&self) -> &str {
-        "overdamped_euler"
-    }
-
     fn initialize(
         &mut self,
         system: &mut System,
@@ -151,26 +150,17 @@ impl Solver for OverdampedEuler {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Solver> {
-        name: "overdamped_euler",
-        description: "forward Euler on dx/dt = projected force (the paper's method) with step rejection and recovery",
-        params: &[
-            ParamSpec { name: "dt", kind: "f64", default: Some("0.1"), description: "time step (the paper uses 0.1)" },
-            ParamSpec { name: "dt_min", kind: "f64", default: Some("1e-8"), description: "stop with a diagnosis when rejections shrink dt below this" },
-            ParamSpec { name: "energy_rise_tolerance", kind: "f64", default: Some("1e-10"), description: "reject steps raising E by more than this fraction of |E|" },
-        ],
-        build: |params| {
-            let p: EulerParams = params.parse()?;
-            params.require_positive("dt", p.dt)?;
-            params.require_positive("dt_min", p.dt_min)?;
-            params.require_non_negative("energy_rise_tolerance", p.energy_rise_tolerance)?;
-            if p.dt_min > p.dt {
-                return Err(params.error("dt_min", format!("{} exceeds dt = {}", p.dt_min, p.dt)));
-            }
-            Ok(Box::new(OverdampedEuler::new(p)))
-        },
+impl FromParams for OverdampedEuler {
+    type Params = EulerParams;
+    fn from_params(p: EulerParams, at: &Params) -> Result<Self, ConfigError> {
+        at.require_positive("dt", p.dt)?;
+        at.require_positive("dt_min", p.dt_min)?;
+        at.require_non_negative("energy_rise_tolerance", p.energy_rise_tolerance)?;
+        if p.dt_min > p.dt {
+            return Err(at.error("dt_min", format!("{} exceeds dt = {}", p.dt_min, p.dt)));
+        }
+        Ok(OverdampedEuler::new(p))
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Solver, OverdampedEuler, "overdamped_euler", "forward Euler on dx/dt = projected force (the paper's method) with step rejection and recovery");

@@ -7,7 +7,6 @@
 use epivm_core::geometry::face::area_with_gradient;
 use epivm_core::parallel::{sum_ordered, Scatter};
 use epivm_core::prelude::*;
-use serde::Deserialize;
 
 use super::properties::{GAMMA_APICAL, GAMMA_BASAL, GAMMA_LATERAL};
 
@@ -18,10 +17,6 @@ pub struct SurfaceTension {
     /// Where each face's gradient entries go (built in `setup` for the topology).
     scatter: Scatter,
 }
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NoParams {}
 
 impl SurfaceTension {
     /// Tension of each face in index order.
@@ -57,10 +52,6 @@ fn column(
 }
 
 impl Force for SurfaceTension {
-    fn name(&self) -> &str {
-        "surface_tension"
-    }
-
     fn setup(&mut self, population: &Population, index: &MeshIndex) -> Result<(), ConfigError> {
         let apical = column(population, index, GAMMA_APICAL, None)?;
         let basal = column(population, index, GAMMA_BASAL, None)?;
@@ -111,19 +102,14 @@ fn face_scatter(index: &MeshIndex) -> Scatter {
     })
 }
 
-inventory::submit! {
-    Plugin::<dyn Force> {
-        name: "surface_tension",
-        description: "3D vertex model Hamiltonian: apical, basal and (halved) lateral surface tensions from per-cell gamma_apical/gamma_basal/gamma_lateral",
-        params: &[],
-        build: |params| {
-            params.parse::<NoParams>()?;
-            Ok(Box::new(SurfaceTension::default()))
-        },
+impl FromParams for SurfaceTension {
+    type Params = NoParams;
+    fn from_params(_: NoParams, _: &Params) -> Result<Self, ConfigError> {
+        Ok(Self::default())
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Force, SurfaceTension, "surface_tension", "3D vertex model Hamiltonian: apical, basal and (halved) lateral surface tensions from per-cell gamma_apical/gamma_basal/gamma_lateral");
 
 #[cfg(test)]
 mod tests {

@@ -6,6 +6,7 @@
 
 use epivm_core::geometry::cell_volume_with_gradient;
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::properties::TARGET_VOLUME;
@@ -17,9 +18,11 @@ pub struct VolumeConstraint {
     tolerance: f64,
 }
 
-#[derive(Deserialize)]
+/// The parameters of `volume_constraint`.
+#[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-struct VolumeParams {
+pub struct VolumeParams {
+    /// Largest |V - V0| accepted after each correction.
     tolerance: f64,
 }
 
@@ -30,10 +33,6 @@ impl Default for VolumeParams {
 }
 
 impl Constraint for VolumeConstraint {
-    fn name(&self) -> &str {
-        "volume_constraint"
-    }
-
     fn setup(
         &mut self,
         population: &Population,
@@ -77,20 +76,18 @@ impl Constraint for VolumeConstraint {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Constraint> {
-        name: "volume_constraint",
-        description: "exact per-cell volume conservation at target_volume (force projection + Newton drift correction)",
-        params: &[ParamSpec { name: "tolerance", kind: "f64", default: Some("1e-12"), description: "largest |V - V0| accepted after each correction" }],
-        build: |params| {
-            let p: VolumeParams = params.parse()?;
-            params.require_positive("tolerance", p.tolerance)?;
-            Ok(Box::new(VolumeConstraint { targets: Vec::new(), tolerance: p.tolerance }))
-        },
+impl FromParams for VolumeConstraint {
+    type Params = VolumeParams;
+    fn from_params(p: VolumeParams, at: &Params) -> Result<Self, ConfigError> {
+        at.require_positive("tolerance", p.tolerance)?;
+        Ok(VolumeConstraint {
+            targets: Vec::new(),
+            tolerance: p.tolerance,
+        })
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Constraint, VolumeConstraint, "volume_constraint", "exact per-cell volume conservation at target_volume (force projection + Newton drift correction)");
 
 impl VolumeConstraint {
     /// A constraint with the default tolerance (what the registry builds from empty params).

@@ -7,6 +7,7 @@
 //! each exactly 1 before the first step.
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::caspar_klug_network;
@@ -16,15 +17,22 @@ use crate::theory::reference::h_min;
 /// Largest triangulation number accepted from a scene (~10⁶ cells).
 const MAX_SCENE_T: i64 = 100_000;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CasparKlug {
+    /// Caspar-Klug index h.
+    #[schemars(example = 3)]
     pub h: i64,
+    /// Caspar-Klug index k.
+    #[schemars(example = 0)]
     pub k: i64,
+    /// Apical (luminal) tension Gamma_a.
     #[serde(default = "one")]
     pub gamma_apical: f64,
+    /// Basal (outer) tension Gamma_b.
     #[serde(default = "one")]
     pub gamma_basal: f64,
+    /// Lateral tension Gamma_l.
     #[serde(default = "one")]
     pub gamma_lateral: f64,
 }
@@ -76,10 +84,6 @@ impl CasparKlug {
 }
 
 impl Generator for CasparKlug {
-    fn name(&self) -> &str {
-        "caspar_klug"
-    }
-
     fn generate(&self, _seed: u64) -> Result<Population, ConfigError> {
         let network = caspar_klug_network(self.h as u32, self.k as u32)
             .map_err(|e| ConfigError::new("generator.params", e.to_string()))?;
@@ -99,26 +103,15 @@ impl Generator for CasparKlug {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Generator> {
-        name: "caspar_klug",
-        description: "closed icosahedral shell from the Caspar-Klug (h, k) construction, 10T+2 cells with 12 pentagons, apical side inside",
-        params: &[
-            ParamSpec { name: "h", kind: "u32", default: None, description: "Caspar-Klug index h" },
-            ParamSpec { name: "k", kind: "u32", default: None, description: "Caspar-Klug index k" },
-            ParamSpec { name: "gamma_apical", kind: "f64", default: Some("1.0"), description: "apical (luminal) tension Gamma_a" },
-            ParamSpec { name: "gamma_basal", kind: "f64", default: Some("1.0"), description: "basal (outer) tension Gamma_b" },
-            ParamSpec { name: "gamma_lateral", kind: "f64", default: Some("1.0"), description: "lateral tension Gamma_l" },
-        ],
-        build: |params| {
-            let shell: CasparKlug = params.parse()?;
-            shell.validate(params)?;
-            Ok(Box::new(shell))
-        },
+impl FromParams for CasparKlug {
+    type Params = Self;
+    fn from_params(p: Self, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(p)
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Generator, CasparKlug, "caspar_klug", "closed icosahedral shell from the Caspar-Klug (h, k) construction, 10T+2 cells with 12 pentagons, apical side inside");
 
 #[cfg(test)]
 mod tests {

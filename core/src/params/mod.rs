@@ -1,19 +1,20 @@
 //! Plugin parameters: a RON value from the scene, parsed into the plugin's own serde struct.
+//!
+//! The struct is also the parameters' documentation: [`schema`] derives each plugin's table
+//! from its `schemars::JsonSchema`, and [`fields`] reads the fields its `Deserialize` accepts,
+//! so that tests can prove the two agree.
 
 use serde::de::DeserializeOwned;
 
-use crate::error::ConfigError;
+/// The fields a parameter type's `Deserialize` accepts, and the type each reads.
+pub mod fields;
+/// Parameter tables derived from a parameter type's JSON schema.
+pub mod schema;
 
-/// One documented parameter of a plugin (its schema entry).
-#[derive(Debug, Clone, Copy, serde::Serialize)]
-pub struct ParamSpec {
-    pub name: &'static str,
-    /// `f64`, `u32`, `bool`, `string`, `[f64; 3]`, ...
-    pub kind: &'static str,
-    /// Default as written in a scene, or `None` when required.
-    pub default: Option<&'static str>,
-    pub description: &'static str,
-}
+pub use fields::{accepted_fields, AcceptedField};
+pub use schema::{param_specs, schema_of, ParamSpec};
+
+use crate::error::ConfigError;
 
 /// The raw parameters of one scene component, with the field path used in errors.
 #[derive(Debug, Clone)]
@@ -23,6 +24,7 @@ pub struct Params {
 }
 
 impl Params {
+    /// Wraps a scene value; `field` is its path in the scene, used in errors.
     pub fn new(value: ron::Value, field: impl Into<String>) -> Self {
         // `params: ()` reads as the unit value; it means "no parameters", like `{}`.
         let value = match value {
