@@ -17,24 +17,14 @@ use crate::pvd::TimeSeries;
 use crate::vtk_legacy::{write_legacy, LegacyOptions};
 use crate::vtu::write_vtu;
 
-/// Written as a string in scenes (`"vtu"`): RON's untyped values lose bare enum names.
+/// Written as a string in scenes (`"vtu"`), read by `epivm_core::params::named`: RON's untyped
+/// values lose bare enum names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
-// `rename_all` names the variants in the schema and in `Serialize` (the shown default).
-#[serde(try_from = "String", rename_all = "lowercase")]
+// The names in scenes, in the schema and in `Serialize` (the shown default).
+#[serde(rename_all = "lowercase")]
 pub enum VtkFormat {
     Vtu,
     Legacy,
-}
-
-impl TryFrom<String> for VtkFormat {
-    type Error = String;
-    fn try_from(name: String) -> Result<Self, String> {
-        match name.as_str() {
-            "vtu" => Ok(Self::Vtu),
-            "legacy" => Ok(Self::Legacy),
-            other => Err(format!("unknown format `{other}`: expected vtu | legacy")),
-        }
-    }
 }
 
 /// The parameters of `vtk`.
@@ -42,6 +32,7 @@ impl TryFrom<String> for VtkFormat {
 #[serde(deny_unknown_fields, default)]
 pub struct VtkParams {
     /// XML .vtu frames with a .pvd, or legacy .vtk frames with a .vtk.series.
+    #[serde(deserialize_with = "epivm_core::params::named")]
     format: VtkFormat,
     /// File name prefix.
     prefix: String,

@@ -4,7 +4,8 @@
 //! from its `schemars::JsonSchema`, and [`fields`] reads the fields its `Deserialize` accepts,
 //! so that tests can prove the two agree.
 
-use serde::de::DeserializeOwned;
+use serde::de::{DeserializeOwned, Deserializer, IntoDeserializer};
+use serde::Deserialize;
 
 /// The fields a parameter type's `Deserialize` accepts, and the type each reads.
 pub mod fields;
@@ -81,4 +82,32 @@ impl Params {
             Err(self.error(name, format!("must be a non-negative number, got {value}")))
         }
     }
+}
+
+/// Reads an option written as a string in scenes (`action: "stop"`) into an enum of unit
+/// variants: use as `#[serde(deserialize_with = "epivm_core::params::named")]` on the field.
+///
+/// RON's untyped values lose bare enum names, so the enum cannot be read directly; its own
+/// `Deserialize` (with `#[serde(rename_all = ...)]`) still decides the names, and its
+/// `JsonSchema` lists them, so the documented and accepted names are one list.
+pub fn named<'de, D, T>(deserializer: D) -> Result<T, D::Error>
+where
+    D: Deserializer<'de>,
+    T: DeserializeOwned + schemars::JsonSchema,
+{
+    let name = String::deserialize(deserializer)?;
+    let parsed: Result<T, serde::de::value::Error> =
+        T::deserialize(name.as_str().into_deserializer());
+    parsed.map_err(|_| {
+        let schema = schema_of::<T>();
+        let names: Vec<&str> = schema
+            .get("enum")
+            .and_then(serde_json::Value::as_array)
+            .map(|names| names.iter().filter_map(serde_json::Value::as_str).collect())
+            .unwrap_or_default();
+        serde::de::Error::custom(format!(
+            "unknown option `{name}`: expected {}",
+            names.join(" | ")
+        ))
+    })
 }

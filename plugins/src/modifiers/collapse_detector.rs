@@ -13,26 +13,14 @@ use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-/// Written as a string in scenes (`"continue"`): RON's untyped values lose bare enum names.
+/// Written as a string in scenes (`"continue"`), read by `epivm_core::params::named`: RON's untyped
+/// values lose bare enum names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
-// `rename_all` names the variants in the schema and in `Serialize` (the shown default).
-#[serde(try_from = "String", rename_all = "lowercase")]
+// The names in scenes, in the schema and in `Serialize` (the shown default).
+#[serde(rename_all = "lowercase")]
 pub enum CollapseAction {
     Continue,
     Stop,
-}
-
-impl TryFrom<String> for CollapseAction {
-    type Error = String;
-    fn try_from(name: String) -> Result<Self, String> {
-        match name.as_str() {
-            "continue" => Ok(Self::Continue),
-            "stop" => Ok(Self::Stop),
-            other => Err(format!(
-                "unknown action `{other}`: expected continue | stop"
-            )),
-        }
-    }
 }
 
 /// The parameters of `collapse_detector`.
@@ -44,6 +32,7 @@ pub struct CollapseParams {
     /// Short edge when an edge falls below this fraction of the initial mean apical/basal edge.
     edge_fraction: f64,
     /// What a detected event does to the run.
+    #[serde(deserialize_with = "epivm_core::params::named")]
     action: CollapseAction,
 }
 
