@@ -2,20 +2,24 @@
 
 use nalgebra::Vector3;
 
+use crate::compatibility::MeshShape;
 use crate::error::ConfigError;
 use crate::force::Configuration;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
+use crate::register::Named;
 
 /// Residuals and sparse gradients of a set of scalar constraints, one row each.
 #[derive(Clone, Debug, Default)]
 pub struct ConstraintRows {
+    /// Residual g of each row (0 on the constraint manifold).
     pub residuals: Vec<f64>,
     offsets: Vec<usize>,
     entries: Vec<(u32, Vector3<f64>)>,
 }
 
 impl ConstraintRows {
+    /// No rows.
     pub fn new() -> Self {
         Self {
             offsets: vec![0],
@@ -23,6 +27,7 @@ impl ConstraintRows {
         }
     }
 
+    /// Removes every row, keeping the allocations.
     pub fn clear(&mut self) {
         self.residuals.clear();
         self.entries.clear();
@@ -92,9 +97,11 @@ impl ConstraintRows {
         }
     }
 
+    /// Number of rows.
     pub fn len(&self) -> usize {
         self.residuals.len()
     }
+    /// Whether there are no rows.
     pub fn is_empty(&self) -> bool {
         self.residuals.is_empty()
     }
@@ -132,9 +139,7 @@ impl ConstraintRows {
 }
 
 /// An exact constraint, enforced by projection (no penalty).
-pub trait Constraint: Send + Sync {
-    fn name(&self) -> &str;
-
+pub trait Constraint: Named + Send + Sync {
     /// Reads targets from the population and the initial geometry.
     fn setup(
         &mut self,
@@ -156,6 +161,18 @@ pub trait Constraint: Send + Sync {
     /// Largest |residual| accepted after a correction.
     fn tolerance(&self) -> f64 {
         1e-12
+    }
+
+    /// `summary.json` entries at the final state (e.g. the volume constraint's
+    /// `max_volume_error`). Default: none.
+    fn observables(&self, _config: &Configuration) -> Vec<(String, serde_json::Value)> {
+        Vec::new()
+    }
+
+    /// The meshes this works on ([`MeshShape::ANY`] unless overridden); a scene pairing it
+    /// with a generator of another shape is refused before anything runs.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::ANY
     }
 }
 

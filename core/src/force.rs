@@ -2,22 +2,25 @@
 
 use nalgebra::Vector3;
 
+use crate::compatibility::MeshShape;
 use crate::error::ConfigError;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
+use crate::register::Named;
 
 /// The geometry a force or constraint is evaluated on.
 #[derive(Clone, Copy)]
 pub struct Configuration<'a> {
+    /// The topology, in dense index order.
     pub index: &'a MeshIndex,
+    /// Vertex positions in index order.
     pub positions: &'a [Vector3<f64>],
 }
 
 /// A force derived from an energy, F = −∇E (non-conservative loads may report their work potential).
-pub trait Force: Send + Sync {
-    /// The registered plugin name (also the key in `summary.json`'s `energy_terms`).
-    fn name(&self) -> &str;
-
+///
+/// Its name (the key in `summary.json`'s `energy_terms`) is the registered one, from [`Named`].
+pub trait Force: Named + Send + Sync {
     /// Reads per-cell parameters from the population; called again after topology changes.
     fn setup(&mut self, _population: &Population, _index: &MeshIndex) -> Result<(), ConfigError> {
         Ok(())
@@ -30,5 +33,17 @@ pub trait Force: Send + Sync {
     fn energy(&self, config: &Configuration) -> f64 {
         let mut scratch = vec![Vector3::zeros(); config.positions.len()];
         self.energy_and_gradient(config, &mut scratch)
+    }
+
+    /// `summary.json` entries at the final state (besides its `energy_terms` entry). Default:
+    /// none.
+    fn observables(&self, _config: &Configuration) -> Vec<(String, serde_json::Value)> {
+        Vec::new()
+    }
+
+    /// The meshes this works on ([`MeshShape::ANY`] unless overridden); a scene pairing it
+    /// with a generator of another shape is refused before anything runs.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::ANY
     }
 }

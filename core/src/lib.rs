@@ -6,9 +6,14 @@
 //! writers), the `inventory` plugin registry, RON scenes and the simulation loop.
 //!
 //! Core knows no physics of a particular model; the 3D vertex model lives in `epivm-plugins`.
+#![deny(missing_docs)]
 
+/// End-of-run analyses of the final state (e.g. stability).
+pub mod analysis;
 /// Boundary conditions as constraints or loads.
 pub mod boundary;
+/// Which meshes a component works on, and the check of a scene's pairs.
+pub mod compatibility;
 /// Exact constraints given as sparse residual rows.
 pub mod constraint;
 /// Errors and divergence diagnoses.
@@ -35,6 +40,8 @@ pub mod params;
 pub mod population;
 /// Sparse Gram systems for exact projection onto constraints.
 pub mod projection;
+/// One-line plugin registration.
+pub mod register;
 /// The plugin registry.
 pub mod registry;
 /// Seeded deterministic random numbers.
@@ -57,21 +64,25 @@ pub mod testing;
 pub mod writer;
 
 pub use inventory;
+pub use schemars;
 
 /// The names a plugin author needs.
 pub mod prelude {
+    pub use crate::analysis::{Analysis, AnalysisContext, AnalysisReport};
     pub use crate::boundary::BoundaryCondition;
+    pub use crate::compatibility::MeshShape;
     pub use crate::constraint::{Constraint, ConstraintRows};
     pub use crate::error::{ConfigError, Diagnosis, EpivmError};
     pub use crate::force::{Configuration, Force};
     pub use crate::generator::Generator;
     pub use crate::mesh::{
         CellHandle, FaceHandle, FaceKind, Mesh, MeshIndex, NeighbourGraph, OrientedFace, Side,
-        VertexHandle,
+        VertexHandle, NO_CELL, NO_TWIN,
     };
     pub use crate::modifier::{CellData, CellValues, Modifier, StepContext};
     pub use crate::params::{ParamSpec, Params};
-    pub use crate::population::{CellPopulation, CellProperties, Population};
+    pub use crate::population::{CellProperties, Population};
+    pub use crate::register::{FromParams, Named, NoParams};
     pub use crate::registry::Plugin;
     pub use crate::solver::{Solver, SolverState, StepReport};
     pub use crate::summary::Summary;

@@ -7,27 +7,34 @@
 use epivm_core::geometry::cell_volume;
 use epivm_core::prelude::*;
 use epivm_core::rng::SplitMix64;
-use epivm_core::simulation::TARGET_VOLUME;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::topology::edges;
 use super::{REST_LENGTH, RIGIDITY, STIFFNESS};
 use crate::generators::caspar_klug::generator::checked_indices;
 use crate::generators::caspar_klug::{icosadeltahedral_points, spherical_delaunay};
+use crate::vertex_model::properties::TARGET_VOLUME;
 
 /// Largest triangulation number accepted from a scene (~10⁵ vertices).
 const MAX_SCENE_T: u64 = 10_000;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TriangulatedShell {
+    /// Caspar-Klug index h.
+    #[schemars(example = 3)]
     pub h: i64,
+    /// Caspar-Klug index k.
     #[serde(default)]
     pub k: i64,
+    /// Spring constant epsilon (Y = 2 epsilon / sqrt 3)
     #[serde(default = "one")]
     pub stiffness: f64,
+    /// Dihedral bending constant (kappa = sqrt 3 rigidity / 2)
     #[serde(default = "one")]
     pub rigidity: f64,
+    /// Seeded random vertex displacement, in units of the mean edge.
     #[serde(default)]
     pub noise: f64,
 }
@@ -90,10 +97,6 @@ impl TriangulatedShell {
 }
 
 impl Generator for TriangulatedShell {
-    fn name(&self) -> &str {
-        "triangulated_shell"
-    }
-
     fn generate(&self, seed: u64) -> Result<Population, ConfigError> {
         let geometry = shell_geometry(self.h as u32, self.k as u32)
             .map_err(|e| ConfigError::new("generator.params", e))?;
@@ -119,8 +122,8 @@ impl Generator for TriangulatedShell {
             })
             .collect();
         let cell = mesh.add_cell(faces);
-        // The enclosed volume as `target_volume`: `max_volume_error` then reports the volume
-        // change, and a `volume_constraint`, if a scene names one, keeps it.
+        // The enclosed volume as `target_volume`: a `volume_constraint`, if a scene names one,
+        // keeps it (and reports `max_volume_error`).
         let index = MeshIndex::build(&mesh);
         let volume = cell_volume(&index, &index.gather_positions(&mesh), 0);
         let mut population = Population::new(mesh);
@@ -133,26 +136,15 @@ impl Generator for TriangulatedShell {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Generator> {
-        name: "triangulated_shell",
-        description: "closed triangulated elastic shell on the Caspar-Klug (h, k) points, 10T+2 vertices and 20T triangles, mean edge 1, as one cell",
-        params: &[
-            ParamSpec { name: "h", kind: "u32", default: None, description: "Caspar-Klug index h" },
-            ParamSpec { name: "k", kind: "u32", default: Some("0"), description: "Caspar-Klug index k" },
-            ParamSpec { name: "stiffness", kind: "f64", default: Some("1.0"), description: "spring constant epsilon (Y = 2 epsilon / sqrt 3)" },
-            ParamSpec { name: "rigidity", kind: "f64", default: Some("1.0"), description: "dihedral bending constant (kappa = sqrt 3 rigidity / 2)" },
-            ParamSpec { name: "noise", kind: "f64", default: Some("0.0"), description: "seeded random vertex displacement, in units of the mean edge" },
-        ],
-        build: |params| {
-            let shell: TriangulatedShell = params.parse()?;
-            shell.validate(params)?;
-            Ok(Box::new(shell))
-        },
+impl FromParams for TriangulatedShell {
+    type Params = Self;
+    fn from_params(p: Self, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(p)
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Generator, TriangulatedShell, "triangulated_shell", "closed triangulated elastic shell on the Caspar-Klug (h, k) points, 10T+2 vertices and 20T triangles, mean edge 1, as one cell");
 
 #[cfg(test)]
 mod tests {

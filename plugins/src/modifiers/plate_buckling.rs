@@ -23,7 +23,6 @@
 
 use epivm_core::geometry::cell_vertex_mean;
 use epivm_core::prelude::*;
-use serde::Deserialize;
 
 type V3 = Vector3<f64>;
 
@@ -43,10 +42,6 @@ pub struct PlateBuckling {
     supports: Vec<Node>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NoParams {}
-
 /// Per-cell values and the plate's summary.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Measurement {
@@ -65,7 +60,7 @@ fn apical_nodes(index: &MeshIndex, c: usize) -> Vec<(usize, usize)> {
         .face_vertices(f)
         .iter()
         .map(|&v| (v as usize, index.vertex_twin[v as usize]))
-        .filter(|&(_, t)| t != u32::MAX)
+        .filter(|&(_, t)| t != NO_TWIN)
         .map(|(v, t)| (v, t as usize))
         .collect()
 }
@@ -86,7 +81,7 @@ fn outermost(index: &MeshIndex, x: &[V3]) -> Vec<(usize, usize)> {
         }
         let vertices = index.face_vertices(f);
         let centre = vertices.iter().map(|&v| x[v as usize]).sum::<V3>() / vertices.len() as f64;
-        let Some(&cell) = index.face_cells[f].iter().find(|&&c| c != u32::MAX) else {
+        let Some(&cell) = index.face_cells[f].iter().find(|&&c| c != NO_CELL) else {
             continue;
         };
         let mut outward = centre - cell_vertex_mean(index, x, cell as usize);
@@ -94,7 +89,7 @@ fn outermost(index: &MeshIndex, x: &[V3]) -> Vec<(usize, usize)> {
         let apical: Vec<usize> = vertices
             .iter()
             .map(|&v| v as usize)
-            .filter(|&v| index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != u32::MAX)
+            .filter(|&v| index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != NO_TWIN)
             .collect();
         if outward.normalize().x.abs() >= 30f64.to_radians().cos() {
             if apical.iter().all(|&v| cells_of[v] == 1) {
@@ -129,7 +124,7 @@ impl PlateBuckling {
         self.extents = (hi.x - lo.x, hi.y - lo.y);
         let handle = |v: usize| index.vertex_handles[v];
         self.initial = (0..index.vertex_count())
-            .filter(|&v| index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != u32::MAX)
+            .filter(|&v| index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != NO_TWIN)
             .map(|v| {
                 let t = index.vertex_twin[v] as usize;
                 let c = (x[v] + x[t]) * 0.5 - middle;
@@ -198,8 +193,9 @@ impl PlateBuckling {
 }
 
 impl Modifier for PlateBuckling {
-    fn name(&self) -> &str {
-        "plate_buckling"
+    /// Only on plate meshes: it measures a plate between its supported sides.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::PLATE
     }
 
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
@@ -242,19 +238,14 @@ impl Modifier for PlateBuckling {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Modifier> {
-        name: "plate_buckling",
-        description: "mid-plane deflection amplitude (half-wave mode), cell heights and support residual of a simply supported rectangular plate (summary and cell data)",
-        params: &[],
-        build: |params| {
-            let _: NoParams = params.parse()?;
-            Ok(Box::new(PlateBuckling::default()))
-        },
+impl FromParams for PlateBuckling {
+    type Params = NoParams;
+    fn from_params(_: NoParams, _: &Params) -> Result<Self, ConfigError> {
+        Ok(Self::default())
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Modifier, PlateBuckling, "plate_buckling", "mid-plane deflection amplitude (half-wave mode), cell heights and support residual of a simply supported rectangular plate (summary and cell data)");
 
 #[cfg(test)]
 mod tests {

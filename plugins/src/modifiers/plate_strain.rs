@@ -23,7 +23,6 @@
 
 use epivm_core::geometry::{area, cell_vertex_mean};
 use epivm_core::prelude::*;
-use serde::Deserialize;
 
 use crate::theory::ZETA;
 
@@ -43,10 +42,6 @@ pub struct PlateStrain {
     initial_area: f64,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NoParams {}
-
 /// Σ_cells the area of the polygon of the lateral-edge centres of the cell's apical face.
 pub fn midplane_area(index: &MeshIndex, x: &[V3]) -> f64 {
     let mut points = Vec::new();
@@ -56,7 +51,7 @@ pub fn midplane_area(index: &MeshIndex, x: &[V3]) -> f64 {
             points.clear();
             for &v in index.face_vertices(f) {
                 let twin = index.vertex_twin[v as usize];
-                if twin == u32::MAX {
+                if twin == NO_TWIN {
                     return None;
                 }
                 points.push((x[v as usize] + x[twin as usize]) * 0.5);
@@ -88,7 +83,7 @@ impl PlateStrain {
             let vertices = index.face_vertices(f);
             let centre =
                 vertices.iter().map(|&v| x[v as usize]).sum::<V3>() / vertices.len() as f64;
-            let cell = index.face_cells[f].iter().find(|&&c| c != u32::MAX);
+            let cell = index.face_cells[f].iter().find(|&&c| c != NO_CELL);
             let mut outward =
                 centre - cell_vertex_mean(index, x, *cell.expect("one cell") as usize);
             outward.z = 0.0;
@@ -96,7 +91,7 @@ impl PlateStrain {
                 .iter()
                 .map(|&v| v as usize)
                 .filter(|&v| {
-                    index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != u32::MAX
+                    index.vertex_side[v] == Side::Apical && index.vertex_twin[v] != NO_TWIN
                 })
                 .map(|v| (v, index.vertex_twin[v] as usize))
                 .collect();
@@ -161,8 +156,9 @@ impl PlateStrain {
 }
 
 impl Modifier for PlateStrain {
-    fn name(&self) -> &str {
-        "plate_strain"
+    /// Only on plate meshes: it measures the strain between the sides of a plate.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::PLATE
     }
 
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
@@ -199,19 +195,14 @@ impl Modifier for PlateStrain {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Modifier> {
-        name: "plate_strain",
-        description: "strains from the edge nodes of a rectangular plate, its mid-plane area and energy per initial mid-plane area (summary)",
-        params: &[],
-        build: |params| {
-            let _: NoParams = params.parse()?;
-            Ok(Box::new(PlateStrain::default()))
-        },
+impl FromParams for PlateStrain {
+    type Params = NoParams;
+    fn from_params(_: NoParams, _: &Params) -> Result<Self, ConfigError> {
+        Ok(Self::default())
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Modifier, PlateStrain, "plate_strain", "strains from the edge nodes of a rectangular plate, its mid-plane area and energy per initial mid-plane area (summary)");
 
 #[cfg(test)]
 mod tests {

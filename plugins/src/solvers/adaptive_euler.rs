@@ -16,23 +16,32 @@
 //! stops with a diagnosis.
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::{require_below, Measured};
-use super::step_check::restore_and_check;
+use super::step_check::{reject_energy_rise, restore_and_check, shrink_until_accepted, Rejection};
 
 type V3 = Vector3<f64>;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct AdaptiveEulerParams {
+    /// Initial time step.
     pub dt: f64,
+    /// Stop with a diagnosis when rejections shrink dt below this.
     pub dt_min: f64,
+    /// Largest time step.
     pub dt_max: f64,
+    /// Largest accepted local error (Euler vs Heun) relative to the largest vertex displacement of the step.
     pub tolerance: f64,
+    /// Safety factor of the step-size controller (in (0, 1])
     pub safety: f64,
+    /// Largest growth of dt per step (at least 1)
     pub grow_limit: f64,
+    /// Smallest shrink factor of dt per step (in (0, 1))
     pub shrink_limit: f64,
+    /// Reject steps raising E by more than this fraction of max(|E|, 1)
     pub energy_rise_tolerance: f64,
 }
 
@@ -112,10 +121,6 @@ fn local_error(dt: f64, f0: &[V3], f1: &[V3]) -> f64 {
 }
 
 impl Solver for AdaptiveEuler {
-    fn name(&self) -> &str {
-        "adaptive_euler"
-    }
-
     fn initialize(
         &mut self,
         system: &mut System,
@@ -133,89 +138,58 @@ impl Solver for AdaptiveEuler {
         state: &mut SolverState,
     ) -> Result<StepReport, Diagnosis> {
         let step = state.step + 1;
-        let mut rejected = 0;
-        loop {
-            let current = self.current.as_ref().expect("initialize() runs first");
-            let dt = self.dt;
+        let current = self.current.as_ref().expect("initialize() runs first");
+        let p = &self.params;
+        let mut dt = self.dt;
+        let accepted = shrink_until_accepted(&mut dt, p.dt_min, step, |dt, _| {
             let mut trial: Vec<V3> = state
                 .positions
                 .iter()
                 .zip(&current.force)
                 .map(|(x, f)| x + f * dt)
                 .collect();
-            let allowed =
-                current.energy + self.params.energy_rise_tolerance * current.energy.abs().max(1.0);
-            let outcome = restore_and_check(system, &mut trial, current.inverted, step)
-                .and_then(|()| Measured::at(system, &trial, step))
-                .and_then(|next| {
-                    if next.energy > allowed {
-                        let rise = next.energy - current.energy;
-                        return Err(Diagnosis::EnergyRose { rise, step });
-                    }
-                    let scale = dt * max_norm(&current.force);
-                    let local = local_error(dt, &current.force, &next.force);
-                    let err = if scale > 0.0 { local / scale } else { 0.0 };
-                    Ok((next, err))
-                });
-            let (shrink, problem) = match outcome {
-                Ok((next, err)) if err <= self.params.tolerance => {
-                    let report = next.report(dt, rejected);
-                    state.positions = trial;
-                    state.time += dt;
-                    self.current = Some(next);
-                    let grown = dt * self.factor(err);
-                    self.dt = grown.clamp(self.params.dt_min, self.params.dt_max);
-                    return Ok(report);
-                }
-                Ok((_, err)) => (
-                    self.factor(err).min(0.5),
-                    Diagnosis::Stopped {
+            restore_and_check(system, &mut trial, current.inverted, step)?;
+            let next = Measured::at(system, &trial, step)?;
+            reject_energy_rise(current.energy, next.energy, p.energy_rise_tolerance, step)?;
+            let scale = dt * max_norm(&current.force);
+            let local = local_error(dt, &current.force, &next.force);
+            let err = if scale > 0.0 { local / scale } else { 0.0 };
+            if err > p.tolerance {
+                return Err(Rejection {
+                    shrink: self.factor(err).min(0.5),
+                    problem: Diagnosis::Stopped {
                         by: "adaptive_euler".into(),
                         reason: format!(
                             "local error {err:.3e} above the tolerance {:.1e}",
-                            self.params.tolerance
+                            p.tolerance
                         ),
                         step,
                     },
-                ),
-                Err(problem) => (0.5, problem),
-            };
-            rejected += 1;
-            self.dt = dt * shrink;
-            if self.dt < self.params.dt_min {
-                return Err(Diagnosis::StepCollapse {
-                    dt_min: self.params.dt_min,
-                    step,
-                    last: Box::new(problem),
                 });
             }
-        }
+            Ok((trial, next, err))
+        });
+        self.dt = dt;
+        let ((trial, next, err), rejected) = accepted?;
+        let report = next.report(dt, rejected);
+        state.positions = trial;
+        state.time += dt;
+        self.current = Some(next);
+        let grown = dt * self.factor(err);
+        self.dt = grown.clamp(self.params.dt_min, self.params.dt_max);
+        Ok(report)
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Solver> {
-        name: "adaptive_euler",
-        description: "overdamped forward Euler with an embedded Heun error estimate and step-size control (one gradient per accepted step)",
-        params: &[
-            ParamSpec { name: "dt", kind: "f64", default: Some("0.1"), description: "initial time step" },
-            ParamSpec { name: "dt_min", kind: "f64", default: Some("1e-8"), description: "stop with a diagnosis when rejections shrink dt below this" },
-            ParamSpec { name: "dt_max", kind: "f64", default: Some("10.0"), description: "largest time step" },
-            ParamSpec { name: "tolerance", kind: "f64", default: Some("0.25"), description: "largest accepted local error (Euler vs Heun) relative to the largest vertex displacement of the step" },
-            ParamSpec { name: "safety", kind: "f64", default: Some("0.9"), description: "safety factor of the step-size controller (in (0, 1])" },
-            ParamSpec { name: "grow_limit", kind: "f64", default: Some("2.0"), description: "largest growth of dt per step (at least 1)" },
-            ParamSpec { name: "shrink_limit", kind: "f64", default: Some("0.2"), description: "smallest shrink factor of dt per step (in (0, 1))" },
-            ParamSpec { name: "energy_rise_tolerance", kind: "f64", default: Some("1e-10"), description: "reject steps raising E by more than this fraction of max(|E|, 1)" },
-        ],
-        build: |params| {
-            let p: AdaptiveEulerParams = params.parse()?;
-            p.validate(params)?;
-            Ok(Box::new(AdaptiveEuler::new(p)))
-        },
+impl FromParams for AdaptiveEuler {
+    type Params = AdaptiveEulerParams;
+    fn from_params(p: AdaptiveEulerParams, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(AdaptiveEuler::new(p))
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Solver, AdaptiveEuler, "adaptive_euler", "overdamped forward Euler with an embedded Heun error estimate and step-size control (one gradient per accepted step)");
 
 #[cfg(test)]
 mod tests {

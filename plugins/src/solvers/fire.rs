@@ -13,26 +13,38 @@
 //! v = 0 and α = `alpha_start`; below `dt_stop` the run stops. `time` counts iterations.
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::{axpy, dot, require_below, Measured};
-use super::step_check::restore_and_check;
+use super::step_check::{restore_and_check, shrink_until_accepted};
 
 type V3 = Vector3<f64>;
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct FireParams {
+    /// Initial time step (unit masses)
     pub dt: f64,
+    /// Largest time step.
     pub dt_max: f64,
+    /// P <= 0 does not shrink the step below this.
     pub dt_min: f64,
+    /// Steps with P > 0 before dt may grow.
     pub n_delay: usize,
+    /// Dt growth factor (at least 1)
     pub f_inc: f64,
+    /// Dt shrink factor on P <= 0 (in (0, 1))
     pub f_dec: f64,
+    /// Mixing parameter after a P <= 0 step (in (0, 1])
     pub alpha_start: f64,
+    /// Mixing decay factor (in (0, 1])
     pub f_alpha: f64,
+    /// Stop after this many P <= 0 steps in a row (N_P<0,max)
     pub max_uphill: usize,
+    /// P <= 0 in the first n_delay steps keeps dt and alpha.
     pub initial_delay: bool,
+    /// Stop with a diagnosis when rejections shrink dt below this.
     pub dt_stop: f64,
 }
 
@@ -153,10 +165,6 @@ impl Fire {
 }
 
 impl Solver for Fire {
-    fn name(&self) -> &str {
-        "fire"
-    }
-
     fn initialize(
         &mut self,
         system: &mut System,
@@ -178,12 +186,19 @@ impl Solver for Fire {
         self.iteration += 1;
         let mut start = state.positions.clone();
         self.adapt(&mut start, step)?;
-        let mut rejected = 0;
-        loop {
+        let mut dt = self.dt;
+        let accepted = shrink_until_accepted(&mut dt, self.params.dt_stop, step, |dt, rejected| {
+            if rejected > 0 {
+                // Retry from the last accepted state, at rest, with fresh mixing.
+                self.alpha = self.params.alpha_start;
+                self.downhill = 0;
+                self.velocity.fill(V3::zeros());
+                start.clone_from(&state.positions);
+            }
             let current = self.current.as_ref().expect("initialize() runs first");
             // Semi-implicit Euler with the FIRE mixing of v towards F̂.
             let mut v = self.velocity.clone();
-            axpy(&mut v, self.dt, &current.force);
+            axpy(&mut v, dt, &current.force);
             let force_norm = dot(&current.force, &current.force).sqrt();
             if force_norm > 0.0 {
                 let v_norm = dot(&v, &v).sqrt();
@@ -191,66 +206,34 @@ impl Solver for Fire {
                 axpy(&mut v, self.alpha * v_norm / force_norm, &current.force);
             }
             let mut trial = start.clone();
-            axpy(&mut trial, self.dt, &v);
-            let outcome = restore_and_check(system, &mut trial, current.inverted, step)
-                .and_then(|()| Measured::at(system, &trial, step))
-                .and_then(|next| system.project(&trial, &mut v).map(|()| next));
-            match outcome {
-                Ok(next) => {
-                    self.uphill_rise = self.uphill_rise.max(next.energy - current.energy);
-                    let report = next.report(self.dt, rejected);
-                    state.positions = trial;
-                    state.time += 1.0;
-                    self.velocity = v;
-                    self.current = Some(next);
-                    return Ok(report);
-                }
-                Err(problem) => {
-                    rejected += 1;
-                    self.dt *= 0.5;
-                    self.alpha = self.params.alpha_start;
-                    self.downhill = 0;
-                    self.velocity.fill(V3::zeros());
-                    start.clone_from(&state.positions);
-                    if self.dt < self.params.dt_stop {
-                        return Err(Diagnosis::StepCollapse {
-                            dt_min: self.params.dt_stop,
-                            step,
-                            last: Box::new(problem),
-                        });
-                    }
-                }
-            }
-        }
+            axpy(&mut trial, dt, &v);
+            restore_and_check(system, &mut trial, current.inverted, step)?;
+            let next = Measured::at(system, &trial, step)?;
+            system.project(&trial, &mut v)?;
+            Ok((trial, next, v))
+        });
+        self.dt = dt;
+        let ((trial, next, v), rejected) = accepted?;
+        let current = self.current.as_ref().expect("initialize() runs first");
+        self.uphill_rise = self.uphill_rise.max(next.energy - current.energy);
+        let report = next.report(dt, rejected);
+        state.positions = trial;
+        state.time += 1.0;
+        self.velocity = v;
+        self.current = Some(next);
+        Ok(report)
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Solver> {
-        name: "fire",
-        description: "FIRE 2.0 minimiser (inertial, semi-implicit Euler) with projected velocities and step rejection",
-        params: &[
-            ParamSpec { name: "dt", kind: "f64", default: Some("0.3"), description: "initial time step (unit masses)" },
-            ParamSpec { name: "dt_max", kind: "f64", default: Some("3.0"), description: "largest time step" },
-            ParamSpec { name: "dt_min", kind: "f64", default: Some("0.006"), description: "P <= 0 does not shrink the step below this" },
-            ParamSpec { name: "n_delay", kind: "u32", default: Some("20"), description: "steps with P > 0 before dt may grow" },
-            ParamSpec { name: "f_inc", kind: "f64", default: Some("1.1"), description: "dt growth factor (at least 1)" },
-            ParamSpec { name: "f_dec", kind: "f64", default: Some("0.5"), description: "dt shrink factor on P <= 0 (in (0, 1))" },
-            ParamSpec { name: "alpha_start", kind: "f64", default: Some("0.25"), description: "mixing parameter after a P <= 0 step (in (0, 1])" },
-            ParamSpec { name: "f_alpha", kind: "f64", default: Some("0.99"), description: "mixing decay factor (in (0, 1])" },
-            ParamSpec { name: "max_uphill", kind: "u32", default: Some("2000"), description: "stop after this many P <= 0 steps in a row (N_P<0,max)" },
-            ParamSpec { name: "initial_delay", kind: "bool", default: Some("true"), description: "P <= 0 in the first n_delay steps keeps dt and alpha" },
-            ParamSpec { name: "dt_stop", kind: "f64", default: Some("1e-8"), description: "stop with a diagnosis when rejections shrink dt below this" },
-        ],
-        build: |params| {
-            let p: FireParams = params.parse()?;
-            p.validate(params)?;
-            Ok(Box::new(Fire::new(p)))
-        },
+impl FromParams for Fire {
+    type Params = FireParams;
+    fn from_params(p: FireParams, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(Fire::new(p))
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Solver, Fire, "fire", "FIRE 2.0 minimiser (inertial, semi-implicit Euler) with projected velocities and step rejection");
 
 #[cfg(test)]
 mod tests {

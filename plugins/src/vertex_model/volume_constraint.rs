@@ -4,8 +4,9 @@
 //! the subspace orthogonal to all ∇V_c (sparse SPD Gram system, cells × cells, solved by sparse
 //! Cholesky) and removes volume drift by Newton steps along the gradients (paper, supplement IV).
 
-use epivm_core::geometry::cell_volume_with_gradient;
+use epivm_core::geometry::{cell_volume, cell_volume_with_gradient};
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::properties::TARGET_VOLUME;
@@ -17,9 +18,11 @@ pub struct VolumeConstraint {
     tolerance: f64,
 }
 
-#[derive(Deserialize)]
+/// The parameters of `volume_constraint`.
+#[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-struct VolumeParams {
+pub struct VolumeParams {
+    /// Largest |V - V0| accepted after each correction.
     tolerance: f64,
 }
 
@@ -30,10 +33,6 @@ impl Default for VolumeParams {
 }
 
 impl Constraint for VolumeConstraint {
-    fn name(&self) -> &str {
-        "volume_constraint"
-    }
-
     fn setup(
         &mut self,
         population: &Population,
@@ -75,24 +74,35 @@ impl Constraint for VolumeConstraint {
     fn tolerance(&self) -> f64 {
         self.tolerance
     }
-}
 
-inventory::submit! {
-    Plugin::<dyn Constraint> {
-        name: "volume_constraint",
-        description: "exact per-cell volume conservation at target_volume (force projection + Newton drift correction)",
-        params: &[ParamSpec { name: "tolerance", kind: "f64", default: Some("1e-12"), description: "largest |V - V0| accepted after each correction" }],
-        build: |params| {
-            let p: VolumeParams = params.parse()?;
-            params.require_positive("tolerance", p.tolerance)?;
-            Ok(Box::new(VolumeConstraint { targets: Vec::new(), tolerance: p.tolerance }))
-        },
+    /// `max_volume_error`: the largest |V − V_target| over cells (a `summary.json` contract).
+    fn observables(&self, config: &Configuration) -> Vec<(String, serde_json::Value)> {
+        let error = self.max_volume_error(config.index, config.positions);
+        vec![("max_volume_error".into(), error.into())]
     }
 }
 
-use epivm_core::inventory;
+impl FromParams for VolumeConstraint {
+    type Params = VolumeParams;
+    fn from_params(p: VolumeParams, at: &Params) -> Result<Self, ConfigError> {
+        at.require_positive("tolerance", p.tolerance)?;
+        Ok(VolumeConstraint {
+            targets: Vec::new(),
+            tolerance: p.tolerance,
+        })
+    }
+}
+
+epivm_core::register!(Constraint, VolumeConstraint, "volume_constraint", "exact per-cell volume conservation at target_volume (force projection + Newton drift correction)");
 
 impl VolumeConstraint {
+    /// The largest |V − V_target| over cells (targets read by `setup`).
+    pub fn max_volume_error(&self, index: &MeshIndex, positions: &[Vector3<f64>]) -> f64 {
+        (0..index.cell_count())
+            .map(|c| (cell_volume(index, positions, c) - self.targets[c]).abs())
+            .fold(0.0, f64::max)
+    }
+
     /// A constraint with the default tolerance (what the registry builds from empty params).
     pub fn with_default_tolerance() -> Self {
         Self {

@@ -7,6 +7,7 @@
 //! each exactly 1 before the first step.
 
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::caspar_klug_network;
@@ -55,15 +56,22 @@ pub(crate) fn checked_indices(
     Ok((h, k))
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CasparKlug {
+    /// Caspar-Klug index h.
+    #[schemars(example = 3)]
     pub h: i64,
+    /// Caspar-Klug index k.
+    #[schemars(example = 0)]
     pub k: i64,
+    /// Apical (luminal) tension Gamma_a.
     #[serde(default = "one")]
     pub gamma_apical: f64,
+    /// Basal (outer) tension Gamma_b.
     #[serde(default = "one")]
     pub gamma_basal: f64,
+    /// Lateral tension Gamma_l.
     #[serde(default = "one")]
     pub gamma_lateral: f64,
 }
@@ -99,10 +107,6 @@ impl CasparKlug {
 }
 
 impl Generator for CasparKlug {
-    fn name(&self) -> &str {
-        "caspar_klug"
-    }
-
     fn generate(&self, _seed: u64) -> Result<Population, ConfigError> {
         let network = caspar_klug_network(self.h as u32, self.k as u32)
             .map_err(|e| ConfigError::new("generator.params", e.to_string()))?;
@@ -122,26 +126,15 @@ impl Generator for CasparKlug {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Generator> {
-        name: "caspar_klug",
-        description: "closed icosahedral shell from the Caspar-Klug (h, k) construction, 10T+2 cells with 12 pentagons, apical side inside",
-        params: &[
-            ParamSpec { name: "h", kind: "u32", default: None, description: "Caspar-Klug index h" },
-            ParamSpec { name: "k", kind: "u32", default: None, description: "Caspar-Klug index k" },
-            ParamSpec { name: "gamma_apical", kind: "f64", default: Some("1.0"), description: "apical (luminal) tension Gamma_a" },
-            ParamSpec { name: "gamma_basal", kind: "f64", default: Some("1.0"), description: "basal (outer) tension Gamma_b" },
-            ParamSpec { name: "gamma_lateral", kind: "f64", default: Some("1.0"), description: "lateral tension Gamma_l" },
-        ],
-        build: |params| {
-            let shell: CasparKlug = params.parse()?;
-            shell.validate(params)?;
-            Ok(Box::new(shell))
-        },
+impl FromParams for CasparKlug {
+    type Params = Self;
+    fn from_params(p: Self, at: &Params) -> Result<Self, ConfigError> {
+        p.validate(at)?;
+        Ok(p)
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Generator, CasparKlug, "caspar_klug", "closed icosahedral shell from the Caspar-Klug (h, k) construction, 10T+2 cells with 12 pentagons, apical side inside");
 
 #[cfg(test)]
 mod tests {
@@ -199,12 +192,27 @@ mod tests {
     }
 
     #[test]
+    fn defects_are_relative_to_the_regular_coordination_given() {
+        // (2, 0): T = 4, 10T + 2 = 42 cells, 12 pentagons and 30 hexagons.
+        let population = shell(2, 0).generate(0).unwrap();
+        let index = MeshIndex::build(&population.mesh);
+        let sides = epivm_core::mesh::cell_sides(&index);
+        let pentagons = epivm_core::mesh::defect_cells(&index, 6);
+        assert_eq!(pentagons.len(), 12);
+        assert!(pentagons.iter().all(|&c| sides[c] == 5));
+        // Relative to five-fold coordination the hexagons are the defects.
+        let hexagons = epivm_core::mesh::defect_cells(&index, 5);
+        assert_eq!(hexagons.len(), 30);
+        assert!(hexagons.iter().all(|&c| sides[c] == 6));
+    }
+
+    #[test]
     fn pentagon_centres_of_the_generated_mesh_form_a_regular_icosahedron() {
         for (h, k) in [(2, 0), (3, 1), (5, 0), (4, 3)] {
             let population = shell(h, k).generate(0).unwrap();
             let index = MeshIndex::build(&population.mesh);
             let x = index.gather_positions(&population.mesh);
-            let pentagons: Vec<Vector3<f64>> = epivm_core::mesh::defect_cells(&index)
+            let pentagons: Vec<Vector3<f64>> = epivm_core::mesh::defect_cells(&index, 6)
                 .into_iter()
                 .map(|c| cell_centre_of_mass(&index, &x, c))
                 .collect();
