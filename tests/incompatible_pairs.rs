@@ -34,7 +34,7 @@ const GENERATORS: [(&str, &str, &str); 3] = [
 
 /// Every registered force, constraint, boundary condition and modifier: (scene list, name,
 /// required parameters).
-const COMPONENTS: [(&str, &str, &str); 16] = [
+const COMPONENTS: [(&str, &str, &str); 17] = [
     ("forces", "surface_tension", ""),
     ("forces", "harmonic_springs", ""),
     ("forces", "dihedral_bending", ""),
@@ -57,6 +57,7 @@ const COMPONENTS: [(&str, &str, &str); 16] = [
     ("modifiers", "defect_patterning", "(delta_gamma: 0.1)"),
     ("modifiers", "plate_buckling", ""),
     ("modifiers", "plate_strain", ""),
+    ("modifiers", "self_contact", ""),
     ("modifiers", "shell_observables", ""),
     ("modifiers", "triangulated_shell_observables", ""),
 ];

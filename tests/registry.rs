@@ -40,6 +40,7 @@ fn epivm_plugins_lists_exactly_the_registered_set() {
         ("modifier", "defect_patterning"),
         ("modifier", "plate_buckling"),
         ("modifier", "plate_strain"),
+        ("modifier", "self_contact"),
         ("modifier", "shell_observables"),
         ("modifier", "triangulated_shell_observables"),
         ("solver", "adaptive_euler"),

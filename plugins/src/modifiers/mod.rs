@@ -8,5 +8,7 @@ pub mod defect_patterning;
 pub mod plate_buckling;
 /// Measured strains, mid-plane area and energy density of a rectangular plate (Figs. 2, 3).
 pub mod plate_strain;
+/// Self-contact: interpenetrating faces stop the run or are reported.
+pub mod self_contact;
 /// Shape observables of closed shells: asphericity, mean radius, FvK number.
 pub mod shell_observables;
