@@ -78,7 +78,7 @@ impl Modifier for SelfContact {
                 by: "self_contact".into(),
                 reason: format!(
                     "faces of cells {a} and {b} interpenetrate ({pairs} pairs of face triangles \
-                     in contact): the sheet has folded through itself"
+                     in contact): the tissue passes through itself"
                 ),
                 step: context.step,
             }),
