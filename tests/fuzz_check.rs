@@ -202,6 +202,9 @@ fn check_never_panics_or_hangs_on_generated_and_mutated_scenes() {
     let config = Config {
         cases,
         failure_persistence: None,
+        // A slow case is re-run while shrinking: keep that bounded.
+        max_shrink_iters: 200,
+        max_shrink_time: 120_000,
         ..Config::default()
     };
     let mut runner = TestRunner::new(config);
@@ -219,16 +222,14 @@ fn check_never_panics_or_hangs_on_generated_and_mutated_scenes() {
     });
     let [refused, unbuilt, built] = reached.get();
     eprintln!(
-        "fuzz_check: {cases} cases in {:.1} s: {refused} refused by the parser, {unbuilt} by the \
+        "fuzz_check: {} cases in {:.1} s: {refused} refused by the parser, {unbuilt} by the \
          build, {built} built",
+        refused + unbuilt + built,
         start.elapsed().as_secs_f64()
-    );
-    // The grammar must reach the build, and now and then get through it, to test anything.
-    assert!(
-        unbuilt + built > cases as usize / 10,
-        "{unbuilt} + {built} of {cases}"
     );
     if let Err(e) = result {
         panic!("{e}");
     }
+    // The grammar must reach the build, and now and then get through it, to test anything.
+    assert!(unbuilt + built > cases as usize / 10, "{unbuilt} + {built} of {cases}");
 }
