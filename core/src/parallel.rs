@@ -169,16 +169,23 @@ pub fn fill_in_place<T: Send>(
 
 /// The fixed layout of items' gradient entries: item i owns entries `offsets[i]..offsets[i+1]`;
 /// each vertex lists its entries, as (chunk, index in the chunk), in increasing order.
+///
+/// A layout belongs to one topology: it is keyed on the topology version of the index it was
+/// built from (see [`crate::mesh::Mesh::topology_version`]), not on counts, since a topology
+/// change such as a T1 keeps the numbers of faces and vertices and rewires them.
 #[derive(Clone, Debug, Default)]
 pub struct Scatter {
+    topology_version: u64,
     offsets: Vec<usize>,
     vertex_offsets: Vec<usize>,
     vertex_entries: Vec<(u32, u32)>,
 }
 
 impl Scatter {
-    /// The layout for items whose entries go to the vertices `item_vertices(i)`, i < `items`.
+    /// The layout for items whose entries go to the vertices `item_vertices(i)`, i < `items`,
+    /// on the topology of version `topology_version`.
     pub fn new<'a>(
+        topology_version: u64,
         vertex_count: usize,
         items: usize,
         item_vertices: impl Fn(usize) -> &'a [u32],
@@ -205,15 +212,19 @@ impl Scatter {
             }
         }
         Self {
+            topology_version,
             offsets,
             vertex_offsets,
             vertex_entries,
         }
     }
 
-    /// Whether this layout was built for `items` items over `vertices` vertices.
-    pub fn fits(&self, items: usize, vertices: usize) -> bool {
-        self.offsets.len() == items + 1 && self.vertex_offsets.len() == vertices + 1
+    /// Whether this layout was built for the topology of version `topology_version` with
+    /// `items` items over `vertices` vertices.
+    pub fn fits(&self, topology_version: u64, items: usize, vertices: usize) -> bool {
+        self.topology_version == topology_version
+            && self.offsets.len() == items + 1
+            && self.vertex_offsets.len() == vertices + 1
     }
 
     /// Evaluates `f(item, scratch, out)` for every item (see [`fill_chunks`]), adds every entry
@@ -265,8 +276,12 @@ mod tests {
     #[test]
     fn scatter_adds_in_item_order_bitwise_like_the_serial_loop_for_any_thread_count() {
         let (items, vertices) = layout();
-        let scatter = Scatter::new(vertices, items.len(), |i| &items[i]);
-        assert!(scatter.fits(items.len(), vertices));
+        let scatter = Scatter::new(7, vertices, items.len(), |i| &items[i]);
+        assert!(scatter.fits(7, items.len(), vertices));
+        assert!(
+            !scatter.fits(8, items.len(), vertices),
+            "another topology, same counts"
+        );
         let mut serial = vec![V3::new(0.5, 0.0, 1.0); vertices];
         let mut total = 0.0;
         for (i, item) in items.iter().enumerate() {

@@ -4,6 +4,8 @@
 //! per-cell data kept in `SecondaryMap`s stays attached to the right cell. Numeric kernels never
 //! walk the slot maps: they use the dense [`MeshIndex`](super::MeshIndex) built from them.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use slotmap::SlotMap;
@@ -64,6 +66,12 @@ pub struct Cell {
     pub faces: Vec<OrientedFace>,
 }
 
+/// A fresh, process-wide unique topology version (0 is the empty mesh's).
+fn next_topology_version() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
 /// The monolayer mesh ("Set + Handle" storage).
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
@@ -78,9 +86,20 @@ impl Mesh {
         Self::default()
     }
 
-    /// Incremented on every topological change; caches compare it to know when to rebuild.
+    /// Changed on every topological change; caches compare it to know when to rebuild.
+    ///
+    /// Each change draws a fresh value from one process-wide counter, so two meshes (or two
+    /// clones of one mesh changed differently) never share a version unless they have the same
+    /// topology, and a cache keyed on it cannot be fooled by equal counts. The values depend on
+    /// what else the process built and must never enter a result.
     pub fn topology_version(&self) -> u64 {
         self.topology_version
+    }
+
+    /// Marks a topological change: every mutator that changes vertices, faces, cells or how they
+    /// connect calls it.
+    pub fn touch_topology(&mut self) {
+        self.topology_version = next_topology_version();
     }
 
     /// Adds an apical vertex and its basal twin, joined by a lateral edge.
@@ -100,13 +119,13 @@ impl Mesh {
             twin: Some(a),
         });
         self.vertices[a].twin = Some(b);
-        self.topology_version += 1;
+        self.touch_topology();
         (a, b)
     }
 
     /// Adds a vertex with no twin (closed surfaces that are not monolayers, e.g. elastic shells).
     pub fn add_vertex(&mut self, position: Vector3<f64>, side: Side) -> VertexHandle {
-        self.topology_version += 1;
+        self.touch_topology();
         self.vertices.insert(Vertex {
             position,
             side,
@@ -115,18 +134,18 @@ impl Mesh {
     }
 
     pub fn add_face(&mut self, kind: FaceKind, vertices: Vec<VertexHandle>) -> FaceHandle {
-        self.topology_version += 1;
+        self.touch_topology();
         self.faces.insert(Face { kind, vertices })
     }
 
     pub fn add_cell(&mut self, faces: Vec<OrientedFace>) -> CellHandle {
-        self.topology_version += 1;
+        self.touch_topology();
         self.cells.insert(Cell { faces })
     }
 
     /// Removes a cell (its faces stay: neighbours may share them).
     pub fn remove_cell(&mut self, cell: CellHandle) -> Option<Cell> {
-        self.topology_version += 1;
+        self.touch_topology();
         self.cells.remove(cell)
     }
 

@@ -88,7 +88,11 @@ impl Force for SurfaceTension {
             out.iter_mut().for_each(|g| *g *= tension);
             tension * area
         };
-        if self.scatter.fits(index.face_count(), index.vertex_count()) {
+        let version = index.topology_version;
+        if self
+            .scatter
+            .fits(version, index.face_count(), index.vertex_count())
+        {
             self.scatter.accumulate(gradient, kernel)
         } else {
             face_scatter(index).accumulate(gradient, kernel)
@@ -106,9 +110,12 @@ impl Force for SurfaceTension {
 
 /// Faces' gradient entries go to their vertices.
 fn face_scatter(index: &MeshIndex) -> Scatter {
-    Scatter::new(index.vertex_count(), index.face_count(), |f| {
-        index.face_vertices(f)
-    })
+    Scatter::new(
+        index.topology_version,
+        index.vertex_count(),
+        index.face_count(),
+        |f| index.face_vertices(f),
+    )
 }
 
 inventory::submit! {
@@ -252,5 +259,55 @@ mod tests {
                 assert_eq!(force.face_tensions()[f], expected);
             }
         }
+    }
+
+    /// Regression: the face layout was reused when only the counts matched. Two square prisms
+    /// whose loops start at different corners have equal face and vertex counts but other face
+    /// loops, as after a T1; the force set up on one must not scatter the other's gradient with
+    /// the first one's layout.
+    #[test]
+    fn stale_scatter_layout_with_equal_counts_is_not_reused() {
+        use crate::generators::prism_layer::{build_prism_layer, perturb, PolygonNetwork};
+        let layer = |polygon: Vec<u32>| {
+            let square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+            let mut network = PolygonNetwork {
+                apical: square
+                    .iter()
+                    .map(|&(x, y)| Vector3::new(x, y, 1.0))
+                    .collect(),
+                basal: square
+                    .iter()
+                    .map(|&(x, y)| Vector3::new(x, y, 0.0))
+                    .collect(),
+                polygons: vec![polygon],
+            };
+            perturb(&mut network, 0.1, 7);
+            let population = build_prism_layer(&network).into_population([1.3, 0.8, 1.0]);
+            let index = MeshIndex::build(&population.mesh);
+            let x = index.gather_positions(&population.mesh);
+            (population, index, x)
+        };
+        let (first, first_index, _) = layer(vec![0, 1, 2, 3]);
+        let (second, index, x) = layer(vec![2, 3, 0, 1]);
+        assert_eq!(
+            (first_index.face_count(), first_index.vertex_count()),
+            (index.face_count(), index.vertex_count())
+        );
+        assert_ne!(first_index.face_vertices(0), index.face_vertices(0));
+        let mut stale = SurfaceTension::default();
+        stale.setup(&first, &first_index).unwrap();
+        let mut fresh = SurfaceTension::default();
+        fresh.setup(&second, &index).unwrap();
+        assert_eq!(stale.face_tensions(), fresh.face_tensions());
+        let config = Configuration {
+            index: &index,
+            positions: &x,
+        };
+        let gradient = |force: &SurfaceTension| {
+            let mut g = vec![Vector3::zeros(); x.len()];
+            let e = force.energy_and_gradient(&config, &mut g);
+            (e, g)
+        };
+        assert_eq!(gradient(&stale), gradient(&fresh));
     }
 }
