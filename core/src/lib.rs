@@ -23,6 +23,10 @@ pub mod geometry;
 pub mod hessian;
 /// Lowest eigenpairs by Lanczos iteration with full reorthogonalisation.
 pub mod lanczos;
+/// The run lifecycle: population changes between steps, re-indexing, re-set-up, solver reset.
+pub mod lifecycle;
+/// Stable cell ids, parents and generations.
+pub mod lineage;
 /// The monolayer mesh.
 pub mod mesh;
 /// Simulation modifiers (hooks).
@@ -65,11 +69,14 @@ pub mod prelude {
     pub use crate::error::{ConfigError, Diagnosis, EpivmError};
     pub use crate::force::{Configuration, Force};
     pub use crate::generator::Generator;
+    pub use crate::lineage::{CellRecord, Lineage};
     pub use crate::mesh::{
         CellHandle, FaceHandle, FaceKind, Mesh, MeshIndex, NeighbourGraph, OrientedFace, Side,
         VertexHandle,
     };
-    pub use crate::modifier::{CellData, CellValues, Modifier, StepContext};
+    pub use crate::modifier::{
+        CellData, CellValues, Changes, Modifier, PopulationContext, StepContext,
+    };
     pub use crate::params::{ParamSpec, Params};
     pub use crate::population::{CellPopulation, CellProperties, Population};
     pub use crate::registry::Plugin;

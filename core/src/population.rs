@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 
 use slotmap::SecondaryMap;
 
+use crate::lineage::Lineage;
 use crate::mesh::{CellHandle, Mesh, MeshIndex};
 
 /// Named per-cell scalar columns keyed by cell handle (they survive topology changes).
@@ -65,13 +66,19 @@ pub trait CellPopulation {
 /// A monolayer of polyhedral cells.
 #[derive(Clone, Debug, Default)]
 pub struct Population {
+    /// The cells, faces and vertices.
     pub mesh: Mesh,
+    /// Named per-cell properties.
     pub properties: CellProperties,
+    /// Stable cell ids, parents and generations (writers' `cell_id`, `parent_id`, `generation`).
+    pub lineage: Lineage,
 }
 
 impl Population {
+    /// A population of the cells of `mesh`, ids 0, 1, … in mesh order, no properties yet.
     pub fn new(mesh: Mesh) -> Self {
         Self {
+            lineage: Lineage::original(&mesh),
             mesh,
             properties: CellProperties::default(),
         }

@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 
 use crate::error::Diagnosis;
+use crate::modifier::Changes;
 use crate::system::System;
 
 /// The evolving state a solver works on.
@@ -44,6 +45,20 @@ pub trait Solver: Send {
         system: &mut System,
         state: &mut SolverState,
     ) -> Result<StepReport, Diagnosis>;
+
+    /// The population changed between steps (`changes` says how; the system was re-set-up, the
+    /// index rebuilt after a topology change, and `state` restored onto the constraints): drop
+    /// or adapt what depends on the old problem and evaluate the new state, as `initialize` does.
+    /// Vertex-sized state (memories, velocities) must be dropped after a topology change, whose
+    /// index has other vertices. Default: `initialize` again, which must then clear such state.
+    fn reset(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        _changes: &Changes,
+    ) -> Result<StepReport, Diagnosis> {
+        self.initialize(system, state)
+    }
 
     /// At the end of a run: extra `summary.json` entries (e.g. Hessian eigenvalues), computed
     /// at the final state. Default: none.

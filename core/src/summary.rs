@@ -4,6 +4,29 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+/// The events of one kind: their number and the step at which each happened (a step appears
+/// once per event, so `steps.len() == count`).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct EventRecord {
+    /// Number of events.
+    pub count: usize,
+    /// The step of each event, in order.
+    pub steps: Vec<usize>,
+    /// The cells involved (dense index when recorded), where the recorder names them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub cells: Vec<usize>,
+}
+
+/// Events by kind, as `summary.json` lists them.
+pub type Events = BTreeMap<String, EventRecord>;
+
+/// Counts one event of `kind` at `step`.
+pub fn record_event(events: &mut Events, kind: &str, step: usize) {
+    let record = events.entry(kind.to_owned()).or_default();
+    record.count += 1;
+    record.steps.push(step);
+}
+
 /// Contents of `summary.json`.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Summary {
