@@ -1,5 +1,7 @@
 //! Converts a simulation frame into a model-independent polyhedral frame with cell data:
-//! `cell_id`, `sides` (lateral faces), `volume`, `apical_area`, `basal_area` (summed over the
+//! `cell_id` (the stable id of the population's lineage: a cell keeps it across topology changes),
+//! `parent_id` (the id of the cell it was created from, −1 for original cells), `generation`
+//! (0 for original cells), `sides` (lateral faces), `volume`, `apical_area`, `basal_area` (summed over the
 //! cell's faces of that kind), `height` (distance between the apical and basal centroids, 0 for a
 //! cell without both), every per-cell property of the
 //! population (e.g. `gamma_apical`, `gamma_basal`) and the arrays modifiers offer.
@@ -69,10 +71,30 @@ pub fn polyhedral_frame(frame: &Frame) -> PolyhedralFrame {
                 .count() as i32
         })
         .collect();
+    // Stable ids from the lineage (−1 for a cell the population never registered).
+    let lineage = &frame.population.lineage;
+    let record = |c: usize| lineage.record(index.cell_handles[c]);
+    let int = |v: Option<u32>| v.and_then(|v| i32::try_from(v).ok()).unwrap_or(-1);
     let mut cell_data = vec![
         (
             "cell_id".to_owned(),
-            CellArray::Int((0..n as i32).collect()),
+            CellArray::Int((0..n).map(|c| int(record(c).map(|r| r.id))).collect()),
+        ),
+        (
+            "parent_id".to_owned(),
+            CellArray::Int(
+                (0..n)
+                    .map(|c| int(record(c).and_then(|r| r.parent)))
+                    .collect(),
+            ),
+        ),
+        (
+            "generation".to_owned(),
+            CellArray::Int(
+                (0..n)
+                    .map(|c| int(record(c).map(|r| r.generation)))
+                    .collect(),
+            ),
         ),
         ("sides".to_owned(), CellArray::Int(sides)),
         (
