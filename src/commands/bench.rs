@@ -1,4 +1,4 @@
-//! `epivm bench kernels|relax [--quick] [--out DIR]`: the kernel benchmark (see
+//! `epivm bench kernels|relax|reindex [--quick] [--out DIR]`: the kernel benchmark (see
 //! [`super::bench_kernels`]) and the relaxation benchmark (every solver to several force
 //! tolerances; see [`super::bench_relax`]), with the helpers both share.
 //! Both print a table and write CSV (and the relaxation a PNG) under `--out` (`docs/bench`).
@@ -22,6 +22,8 @@ pub enum BenchWhat {
     Kernels(BenchOptions),
     /// Every solver to max force 1e-4, 1e-6, 1e-8 on a shell and a plate (relax.csv, relax.png).
     Relax(BenchOptions),
+    /// The re-index after a topology event against one solver iteration, (12,0) shell (reindex.csv).
+    Reindex(BenchOptions),
 }
 
 #[derive(clap::Args)]
@@ -49,6 +51,7 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, EpivmError> {
     match args.what {
         BenchWhat::Kernels(o) => super::bench_kernels::kernels(&o),
         BenchWhat::Relax(o) => super::bench_relax::relax(&o),
+        BenchWhat::Reindex(o) => super::bench_reindex::reindex(&o),
     }
 }
 

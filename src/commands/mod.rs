@@ -4,6 +4,8 @@
 pub mod bench;
 /// `epivm bench kernels`: energy + gradient + volume rows per shell size, 1 and 2 threads.
 pub mod bench_kernels;
+/// `epivm bench reindex`: the re-index after a topology event against one solver iteration.
+pub mod bench_reindex;
 /// `epivm bench relax`: every solver to several force tolerances against a reference.
 pub mod bench_relax;
 pub mod check;
