@@ -170,10 +170,8 @@ fn inner_faces_of_a_tall_shell_collapse_at_the_defects_and_are_reported_without_
     // (4,0) at Γ = 2: the inner sheet is small and the 12 pentagonal cells' apical faces collapse.
     let modifiers = "(name: \"collapse_detector\"), (name: \"shell_observables\")";
     let s = run_scene(&shell(4, 2.0, modifiers, 300));
-    let events = s["events"].as_array().unwrap();
-    let collapse = events
-        .iter()
-        .find(|e| e["name"] == "membrane_collapse")
+    let collapse = s["events"]
+        .get("membrane_collapse")
         .unwrap_or_else(|| panic!("no membrane_collapse event: {s}"));
     assert!(collapse["cells"].as_array().unwrap().len() >= 12, "{s}");
 }

@@ -20,6 +20,15 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
+/// `  events: t1 3, t1_refused 1` (empty without events), for the progress bar.
+fn events_text(events: &[(String, usize)]) -> String {
+    if events.is_empty() {
+        return String::new();
+    }
+    let parts: Vec<String> = events.iter().map(|(k, n)| format!("{k} {n}")).collect();
+    format!("  events: {}", parts.join(", "))
+}
+
 pub fn run(args: RunArgs) -> Result<ExitCode, EpivmError> {
     let scene = Scene::from_file(&args.scene)?;
     let output = args.out.clone().unwrap_or_else(|| scene.output.clone());
@@ -38,8 +47,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode, EpivmError> {
         if p.step % 10 == 0 {
             bar.set_position(p.step as u64);
             bar.set_message(format!(
-                "E = {:.10}  max force = {:.3e}  dt = {:.2e}",
-                p.energy, p.max_force, p.dt
+                "E = {:.10}  max force = {:.3e}  dt = {:.2e}{}",
+                p.energy,
+                p.max_force,
+                p.dt,
+                events_text(&p.events)
             ));
         }
     })?;
@@ -58,6 +70,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode, EpivmError> {
         s.wall_seconds,
         output.display()
     );
+    for (kind, record) in &s.events {
+        println!("  {kind}: {} event(s)", record.count);
+    }
     if let Some(d) = &outcome.diagnosis {
         eprintln!("error: simulation diverged: {d}");
         return Ok(ExitCode::from(3));

@@ -9,20 +9,37 @@ pub struct Event {
     pub cells: usize,
 }
 
-/// The `events` of a summary (empty when there are none or no detector ran).
+/// The detector's events of a summary (empty when there are none or no detector ran): from
+/// `events` by kind (`{"membrane_collapse": {"count", "steps", "cells"}}`), or from the list
+/// (`[{"name", "step", "cells"}]`) that summaries written before the run lifecycle have.
 pub fn events(summary: Option<&serde_json::Value>) -> Vec<Event> {
-    let list = summary
-        .and_then(|s| s.get("events"))
-        .and_then(|e| e.as_array());
-    list.into_iter()
-        .flatten()
-        .map(|e| Event {
-            name: e["name"].as_str().unwrap_or("?").to_owned(),
-            step: e["step"].as_u64().unwrap_or(0),
-            cells: e["cells"].as_array().map_or(0, Vec::len),
+    let Some(events) = summary.and_then(|s| s.get("events")) else {
+        return Vec::new();
+    };
+    let cells = |e: &serde_json::Value| e["cells"].as_array().map_or(0, Vec::len);
+    if let Some(list) = events.as_array() {
+        return list
+            .iter()
+            .map(|e| Event {
+                name: e["name"].as_str().unwrap_or("?").to_owned(),
+                step: e["step"].as_u64().unwrap_or(0),
+                cells: cells(e),
+            })
+            .collect();
+    }
+    let kinds = events.as_object().into_iter().flatten();
+    kinds
+        .filter(|(name, _)| DETECTOR_EVENTS.contains(&name.as_str()))
+        .map(|(name, e)| Event {
+            name: name.clone(),
+            step: e["steps"][0].as_u64().unwrap_or(0),
+            cells: cells(e),
         })
         .collect()
 }
+
+/// The kinds of events `collapse_detector` records.
+const DETECTOR_EVENTS: [&str; 2] = ["membrane_collapse", "short_edge"];
 
 /// `name@step:cells` joined by `;` (a CSV cell without commas).
 pub fn describe(events: &[Event]) -> String {
@@ -59,6 +76,11 @@ mod tests {
         });
         let e = events(Some(&summary));
         assert_eq!(describe(&e), "membrane_collapse@12:2");
+        let summary = serde_json::json!({ "events": {
+            "membrane_collapse": { "count": 1, "steps": [12], "cells": [3, 4] },
+            "t1": { "count": 2, "steps": [5, 9] },
+        } });
+        assert_eq!(describe(&events(Some(&summary))), "membrane_collapse@12:2");
         assert!(events(None).is_empty());
         let summary =
             serde_json::json!({ "min_apical_area_fraction": 0.25, "min_basal_area_fraction": 0.9 });

@@ -4,7 +4,7 @@
 //!
 //! A cell is flagged when its apical or basal face area falls below `area_fraction` of its initial
 //! value (`membrane_collapse`), or one of its edges below `edge_fraction` of the initial mean apical/basal
-//! edge length (`short_edge`); each kind is recorded once per cell. Events go to `summary.json` under `events` (name, first step, cells);
+//! edge length (`short_edge`); each kind is recorded once per cell. Events go to `summary.json`'s `events` by kind, one each (its first step, the flagged cells);
 //! the smallest apical and basal A/A0 over cells and steps go to `min_apical_area_fraction`,
 //! `min_basal_area_fraction`; the flag `collapsed` goes to VTK cell data; `action: "stop"` ends the run with a diagnosis.
 
@@ -216,12 +216,14 @@ impl Modifier for CollapseDetector {
     }
 
     fn at_end(&mut self, _context: &StepContext, summary: &mut Summary) {
-        let events: Vec<serde_json::Value> = self
-            .events
-            .iter()
-            .map(|e| serde_json::json!({ "name": e.name, "step": e.step, "cells": e.cells }))
-            .collect();
-        summary.observables.insert("events".into(), events.into());
+        for e in &self.events {
+            let record = epivm_core::summary::EventRecord {
+                count: 1,
+                steps: vec![e.step],
+                cells: e.cells.clone(),
+            };
+            summary.events.insert(e.name.to_owned(), record);
+        }
         let [apical, basal] = self.min_fractions;
         for (key, value) in [
             ("min_apical_area_fraction", apical),
