@@ -86,7 +86,10 @@ fn gamma_ramp_plateaus_match_static_relaxations_and_the_shape_follows_the_ramp()
             "ramp at step {end}: {}",
             ramped.summary.max_force
         );
-        assert!(ramped.summary.max_volume_error < 1e-10);
+        let volume_error = ramped.summary.observables["max_volume_error"]
+            .as_f64()
+            .unwrap();
+        assert!(volume_error < 1e-10, "{volume_error}");
         let shape = largest_difference(&ramped.areas, &fixed.areas);
         let energy = (ramped.summary.energy - fixed.summary.energy).abs() / fixed.summary.energy;
         println!("Γa = {gamma}: ramp vs static: areas {shape:.2e}, energy {energy:.2e} (relative)");

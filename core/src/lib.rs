@@ -7,6 +7,8 @@
 //!
 //! Core knows no physics of a particular model; the 3D vertex model lives in `epivm-plugins`.
 
+/// End-of-run analyses of the final state (e.g. stability).
+pub mod analysis;
 /// Boundary conditions as constraints or loads.
 pub mod boundary;
 /// Exact constraints given as sparse residual rows.
@@ -64,6 +66,7 @@ pub use inventory;
 
 /// The names a plugin author needs.
 pub mod prelude {
+    pub use crate::analysis::{Analysis, AnalysisContext, AnalysisReport};
     pub use crate::boundary::BoundaryCondition;
     pub use crate::constraint::{Constraint, ConstraintRows};
     pub use crate::error::{ConfigError, Diagnosis, EpivmError};
@@ -72,13 +75,13 @@ pub mod prelude {
     pub use crate::lineage::{CellRecord, Lineage};
     pub use crate::mesh::{
         CellHandle, FaceHandle, FaceKind, Mesh, MeshIndex, NeighbourGraph, OrientedFace, Side,
-        VertexHandle,
+        VertexHandle, NO_CELL, NO_TWIN,
     };
     pub use crate::modifier::{
         CellData, CellValues, Changes, Modifier, PopulationContext, StepContext,
     };
     pub use crate::params::{ParamSpec, Params};
-    pub use crate::population::{CellPopulation, CellProperties, Population};
+    pub use crate::population::{CellProperties, Population};
     pub use crate::registry::Plugin;
     pub use crate::solver::{Solver, SolverState, StepReport};
     pub use crate::summary::Summary;

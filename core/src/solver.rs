@@ -9,16 +9,20 @@ use crate::system::System;
 /// The evolving state a solver works on.
 #[derive(Clone, Debug)]
 pub struct SolverState {
+    /// Vertex positions in index order.
     pub positions: Vec<Vector3<f64>>,
     /// Simulated time (for overdamped dynamics); iteration count for pure minimisers.
     pub time: f64,
+    /// Accepted steps so far.
     pub step: usize,
 }
 
 /// What one step achieved, measured at the state after the step.
 #[derive(Clone, Debug, Default)]
 pub struct StepReport {
+    /// Total energy.
     pub energy: f64,
+    /// Energy of each force, by name.
     pub energy_terms: Vec<(String, f64)>,
     /// Largest vertex norm of the projected force.
     pub max_force: f64,
@@ -26,10 +30,16 @@ pub struct StepReport {
     pub dt: f64,
     /// Attempts rejected and retried with a smaller step during this step.
     pub rejected: usize,
+    /// The solver's inner iterations in this step, by its own measure: trial steps (accepted
+    /// and rejected) for Euler-type and FIRE steps, energy trials of the line search for
+    /// L-BFGS, CG iterations (Hessian products) for Newton. Summed into `summary.json`'s
+    /// `iterations`.
+    pub iterations: usize,
 }
 
 /// A relaxation or dynamics method.
 pub trait Solver: Send {
+    /// The registered plugin name (`summary.json`'s `solver`).
     fn name(&self) -> &str;
 
     /// Evaluates the initial state (after the constraints were restored).
@@ -58,15 +68,5 @@ pub trait Solver: Send {
         _changes: &Changes,
     ) -> Result<StepReport, Diagnosis> {
         self.initialize(system, state)
-    }
-
-    /// At the end of a run: extra `summary.json` entries (e.g. Hessian eigenvalues), computed
-    /// at the final state. Default: none.
-    fn observables(
-        &mut self,
-        _system: &mut System,
-        _state: &SolverState,
-    ) -> Vec<(String, serde_json::Value)> {
-        Vec::new()
     }
 }

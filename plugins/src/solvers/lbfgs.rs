@@ -17,7 +17,7 @@ use epivm_core::prelude::*;
 use serde::Deserialize;
 
 use super::measure::{axpy, difference, dot, require_below, Measured};
-use super::step_check::restore_and_check;
+use super::step_check::restored_energy;
 
 type V3 = Vector3<f64>;
 
@@ -147,14 +147,8 @@ impl Lbfgs {
             let mut trial = x.to_vec();
             axpy(&mut trial, a, d);
             let outcome =
-                restore_and_check(system, &mut trial, current.inverted, step).and_then(|()| {
-                    let e = system.energy(&trial);
-                    if !e.is_finite() {
-                        Err(Diagnosis::NonFinite {
-                            what: "energy",
-                            step,
-                        })
-                    } else if e > current.energy + p.armijo * a * slope + allowed_noise {
+                restored_energy(system, &mut trial, current.inverted, step).and_then(|e| {
+                    if e > current.energy + p.armijo * a * slope + allowed_noise {
                         Err(Diagnosis::EnergyRose {
                             rise: e - current.energy,
                             step,
@@ -192,6 +186,19 @@ impl Solver for Lbfgs {
         let report = current.report(0.0, 0);
         self.current = Some(current);
         Ok(report)
+    }
+
+    /// After a population change the curvature pairs belong to the old energy (and, after a
+    /// topology change, to another index): they are dropped. The scale γ of H₀ is kept, a
+    /// local change leaving the typical curvature as it was.
+    fn reset(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        _changes: &Changes,
+    ) -> Result<StepReport, Diagnosis> {
+        self.pairs.clear();
+        self.initialize(system, state)
     }
 
     fn step(
