@@ -150,3 +150,100 @@ fn a_run_whose_modifiers_change_nothing_is_bitwise_the_run_without_them() {
     assert_eq!(plain.summary.steps, idle.summary.steps);
     assert!(idle.summary.events.is_empty());
 }
+
+/// Marks a topology change every `every` steps without changing the mesh (the version moves),
+/// so the run goes through the whole re-index: index rebuilt and checked, positions carried
+/// over, re-set-up, restore, solver reset. `report: false` changes it without saying so.
+struct Touch {
+    every: usize,
+    report: bool,
+}
+
+impl Modifier for Touch {
+    fn name(&self) -> &str {
+        "touch"
+    }
+    fn update_population(&mut self, context: &mut PopulationContext) -> Result<Changes, Diagnosis> {
+        if context.step % self.every != 0 {
+            return Ok(Changes::none());
+        }
+        context.population_mut().mesh.touch_topology();
+        let mut changes = Changes {
+            topology: self.report,
+            ..Changes::none()
+        };
+        changes.record("touch");
+        Ok(changes)
+    }
+}
+
+fn relax_touched(every: usize, report: bool) -> Relaxed {
+    let text = shell("", 2000);
+    let mut simulation = Simulation::build(Scene::from_ron(&text, "test").unwrap()).unwrap();
+    simulation
+        .add_modifier(Box::new(Touch { every, report }))
+        .unwrap();
+    let ids: Vec<_> = (simulation.system.index.cell_handles.iter())
+        .map(|&c| simulation.population.lineage.record(c).copied())
+        .collect();
+    let out = tempfile::tempdir().unwrap();
+    let outcome = simulation.run(out.path(), |_| {}).unwrap();
+    assert!(outcome.diagnosis.is_none(), "{:?}", outcome.diagnosis);
+    let after: Vec<_> = (simulation.system.index.cell_handles.iter())
+        .map(|&c| simulation.population.lineage.record(c).copied())
+        .collect();
+    assert_eq!(ids, after, "cells keep their ids through re-indexing");
+    Relaxed {
+        summary: outcome.summary,
+        simulation,
+        areas: Vec::new(),
+    }
+}
+
+/// Re-indexing every 7 steps (reported or only detected from the topology version) still relaxes
+/// to the minimum of the untouched run, with exact volumes, and every event is counted at its
+/// step. Tolerance: both stop at max force 1e-9, so energies agree to O(F²/λ_min) ≪ 1e-12.
+#[test]
+fn repeated_reindexing_relaxes_to_the_same_minimum_with_exact_volumes_and_counted_events() {
+    let plain = relax(&shell("", 2000));
+    for report in [true, false] {
+        let touched = relax_touched(7, report);
+        let s = &touched.summary;
+        assert!(s.converged, "report {report}");
+        let energy = (s.energy - plain.summary.energy).abs() / plain.summary.energy;
+        assert!(energy < 1e-12, "report {report}: {energy:.2e}");
+        let volume_error = s.observables["max_volume_error"].as_f64().unwrap();
+        assert!(volume_error < 1e-10, "{volume_error}");
+        let record = &s.events["touch"];
+        let expected: Vec<usize> = (7..=s.steps).step_by(7).collect();
+        assert_eq!((record.count, &record.steps), (expected.len(), &expected));
+        assert!(
+            record.count >= 3,
+            "the run re-indexed {} times",
+            record.count
+        );
+    }
+}
+
+/// The determinism standard through topology events: the same run on 1 and 2 threads is bitwise
+/// identical (the (3,0) shell has 454 faces, above the parallel kernels' threshold).
+#[test]
+fn reindexing_runs_are_bitwise_identical_on_one_and_two_threads() {
+    let runs: Vec<(u64, Vec<Vector3<f64>>)> = [1, 2]
+        .iter()
+        .map(|&threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let r = relax_touched(5, true);
+                (
+                    r.summary.energy.to_bits(),
+                    r.simulation.positions().to_vec(),
+                )
+            })
+        })
+        .collect();
+    assert_eq!(runs[0], runs[1]);
+}

@@ -27,7 +27,7 @@
 use nalgebra::Vector3;
 use slotmap::SecondaryMap;
 
-use crate::error::Diagnosis;
+use crate::error::{ConfigError, Diagnosis};
 use crate::mesh::{validate, MeshIndex, VertexHandle};
 use crate::modifier::{Changes, Modifier, PopulationContext};
 use crate::population::Population;
@@ -182,10 +182,15 @@ impl Lifecycle {
         })
     }
 
-    fn apply(&mut self, run: Run, changes: &Changes) -> Result<StepReport, Reset> {
-        self.reindexes += 1;
-        let index = &run.system.index;
-        let current = &run.state.positions;
+    /// Sets up every force and constraint of `system` on the reference geometry (see the module
+    /// documentation); `current` are the positions in index order, back in the mesh afterwards.
+    pub fn setup(
+        &mut self,
+        population: &mut Population,
+        system: &mut System,
+        current: &[V3],
+    ) -> Result<(), ConfigError> {
+        let index = &system.index;
         let reference: Vec<V3> = index
             .vertex_handles
             .iter()
@@ -195,11 +200,18 @@ impl Lifecycle {
                 None => x,
             })
             .collect();
-        index.scatter_positions(&mut run.population.mesh, &reference);
-        let setup = run.system.setup(run.population, &reference);
-        let index = &run.system.index;
-        index.scatter_positions(&mut run.population.mesh, current);
-        setup.map_err(|e| Reset::Setup(format!("set-up after the population changed: {e}")))?;
+        index.scatter_positions(&mut population.mesh, &reference);
+        let setup = system.setup(population, &reference);
+        system
+            .index
+            .scatter_positions(&mut population.mesh, current);
+        setup
+    }
+
+    fn apply(&mut self, run: Run, changes: &Changes) -> Result<StepReport, Reset> {
+        self.reindexes += 1;
+        self.setup(run.population, run.system, &run.state.positions)
+            .map_err(|e| Reset::Setup(format!("set-up after the population changed: {e}")))?;
         run.system
             .restore(&mut run.state.positions, run.state.step)
             .map_err(Reset::Diverged)?;

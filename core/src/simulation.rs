@@ -371,6 +371,18 @@ impl Simulation {
     pub fn positions(&self) -> &[Vector3<f64>] {
         &self.state.positions
     }
+
+    /// Adds a modifier built in code (not named in the scene) after the scene's, before the run.
+    /// Its `setup` runs now and the forces and constraints are set up again, on the reference
+    /// geometry, so they see what it set.
+    pub fn add_modifier(&mut self, mut modifier: Box<dyn Modifier>) -> Result<(), EpivmError> {
+        modifier.setup(&mut self.population)?;
+        let (population, system) = (&mut self.population, &mut self.system);
+        self.lifecycle
+            .setup(population, system, &self.state.positions)?;
+        self.modifiers.push(modifier);
+        Ok(())
+    }
 }
 
 /// Builds the plugins of kind `T` a scene lists under `field` (`forces`, `writers`, ...) from
