@@ -40,7 +40,7 @@ fn measure(h: i64, solver_name: &str, samples: usize) -> Result<[f64; 6], EpivmE
     } = &mut simulation;
     solver.initialize(system, state)?;
     let mut lifecycle = Lifecycle::new(&system.index, &state.positions);
-    let mut times = vec![Vec::with_capacity(samples); 6];
+    let mut times: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(samples)).collect();
     for _ in 0..samples {
         let (t, report) = seconds(|| solver.step(system, state));
         report?;

@@ -218,9 +218,11 @@ fn build(params: &Params) -> Result<Box<dyn Modifier>, ConfigError> {
             ));
         }
     }
-    let patch = match (p.cells.is_empty(), p.radius) {
-        (true, r) if r == 0.0 => Patch::All,
-        (true, r) => {
+    let disc = p.radius != 0.0;
+    let patch = match (p.cells.is_empty(), disc) {
+        (true, false) => Patch::All,
+        (true, true) => {
+            let r = p.radius;
             params.require_positive("radius", r)?;
             if !p.centre.iter().all(|c| c.is_finite()) {
                 return Err(params.error("centre", "must be finite"));
@@ -230,8 +232,8 @@ fn build(params: &Params) -> Result<Box<dyn Modifier>, ConfigError> {
                 radius: r,
             }
         }
-        (false, r) if r == 0.0 => Patch::Cells(p.cells),
-        (false, _) => {
+        (false, false) => Patch::Cells(p.cells),
+        (false, true) => {
             return Err(params.error(
                 "cells",
                 "give `cells` or a disc (`centre`, `radius`), not both",
