@@ -37,8 +37,10 @@ fn read_with_vtk(python: &str, file: &Path) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
-const ARRAYS: [(&str, &str); 10] = [
+const ARRAYS: [(&str, &str); 12] = [
     ("cell_id", "int"),
+    ("parent_id", "int"),
+    ("generation", "int"),
     ("sides", "int"),
     ("volume", "double"),
     ("apical_area", "double"),
@@ -177,4 +179,65 @@ fn shell_output_is_closed_with_twelve_pentagons_visible_in_cell_data() {
     let shared = seen.values().filter(|&&n| n == 2).count();
     assert_eq!(shared, 30 * 7, "lateral faces of a T = 7 shell");
     assert_eq!(seen.values().filter(|&&n| n == 1).count(), 2 * 72);
+}
+
+/// A collection whose frames have different cell counts (a cell removed between them) opens in
+/// VTK frame by frame, and `cell_id` is the stable id: the cells left keep theirs, the removed
+/// one's is gone (the dense index would renumber them 0..8).
+#[test]
+fn frames_with_different_cell_counts_open_in_vtk_with_stable_cell_ids() {
+    use epivm_core::prelude::*;
+    use epivm_core::registry;
+    use epivm_plugins as _;
+    use epivm_writers as _;
+
+    let dir = tempfile::tempdir().unwrap();
+    let generator = registry::build::<dyn Generator>(
+        "hex_plate",
+        &Params::new(ron::from_str("(nx: 3, ny: 3)").unwrap(), "generator.params"),
+        "generator.name",
+    )
+    .unwrap();
+    let mut population = generator.generate(0).unwrap();
+    let mut writer = registry::build::<dyn Writer>(
+        "vtk",
+        &Params::empty("writers[0].params"),
+        "writers[0].name",
+    )
+    .unwrap();
+    writer.setup(dir.path()).unwrap();
+    let mut write = |population: &Population, step: usize| {
+        let index = MeshIndex::build(&population.mesh);
+        let positions = index.gather_positions(&population.mesh);
+        let frame = Frame {
+            step,
+            time: step as f64,
+            population,
+            index: &index,
+            positions: &positions,
+            extra_cell_data: &[],
+        };
+        writer.write_frame(&frame).unwrap();
+    };
+    write(&population, 0);
+    let middle = MeshIndex::build(&population.mesh).cell_handles[4];
+    population.mesh.remove_cell(middle);
+    write(&population, 1);
+    writer.finish().unwrap();
+    let Some(python) = vtk_python() else { return };
+    let pvd = read_with_vtk(&python, &dir.path().join("tissue.pvd"));
+    let datasets = pvd["datasets"].as_array().unwrap();
+    let ids: Vec<Vec<i64>> = datasets
+        .iter()
+        .zip([9, 8])
+        .map(|(d, cells)| {
+            check_dataset(&d["dataset"], cells);
+            let arrays = d["dataset"]["cell_data"].as_array().unwrap();
+            let ids = arrays.iter().find(|a| a["name"] == "cell_id").unwrap();
+            let values = ids["values"].as_array().unwrap();
+            values.iter().map(|v| v.as_f64().unwrap() as i64).collect()
+        })
+        .collect();
+    assert_eq!(ids[0], (0..9).collect::<Vec<i64>>());
+    assert_eq!(ids[1], [0, 1, 2, 3, 5, 6, 7, 8]);
 }
