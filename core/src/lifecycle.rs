@@ -140,7 +140,7 @@ impl Lifecycle {
             run.population
                 .lineage
                 .register_missing(&run.population.mesh);
-            run.system.index = index;
+            run.system.set_index(index);
         }
         if let Some(x) = positions {
             run.state.positions = x;
@@ -171,7 +171,7 @@ impl Lifecycle {
         run.population
             .lineage
             .register_missing(&run.population.mesh);
-        run.system.index = index;
+        run.system.set_index(index);
         let changes = Changes {
             topology: true,
             ..Changes::none()

@@ -59,6 +59,15 @@ impl System {
         }
     }
 
+    /// Moves the system to a new topology: replaces the index and drops the Gram assembly plan
+    /// and symbolic factorisation (the constraints' sparsity follows the topology; the plan is
+    /// also checked against each new pattern, so this only spares the comparison). Forces and
+    /// constraints must be set up again ([`Self::setup`]) before the next evaluation.
+    pub fn set_index(&mut self, index: MeshIndex) {
+        self.index = index;
+        self.gram = GramSolver::default();
+    }
+
     /// Lets every force and constraint read its parameters and targets.
     pub fn setup(&mut self, population: &Population, positions: &[V3]) -> Result<(), ConfigError> {
         for force in &mut self.forces {

@@ -3,6 +3,9 @@
 //! restored, solver reset: [`Lifecycle::reindex`]) against one solver iteration on the same
 //! (12,0) shell; the target is a re-index cheaper than 20 iterations.
 //!
+//! The re-index drops the Gram assembly plan and symbolic factorisation, so the restore pays for
+//! new ones as after a real event (whose constraint pattern is another).
+//!
 //! Each solver's iterations are timed one by one from the generated shell (not yet relaxed, as
 //! in a run), the re-index and its parts right after; medians of the samples are reported.
 
@@ -67,7 +70,7 @@ fn measure(h: i64, solver_name: &str, samples: usize) -> Result<[f64; 6], EpivmE
             let x = index.gather_positions(&population.mesh);
             validate(&index, &x).map(|()| index)
         });
-        system.index = index?;
+        system.set_index(index?);
         times[2].push(t);
         let x = state.positions.clone();
         let (t, setup) = seconds(|| system.setup(population, &x));
