@@ -2,6 +2,7 @@
 
 use nalgebra::Vector3;
 
+use crate::compatibility::MeshShape;
 use crate::error::ConfigError;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
@@ -9,7 +10,9 @@ use crate::population::Population;
 /// The geometry a force or constraint is evaluated on.
 #[derive(Clone, Copy)]
 pub struct Configuration<'a> {
+    /// The topology, in dense index order.
     pub index: &'a MeshIndex,
+    /// Vertex positions in index order.
     pub positions: &'a [Vector3<f64>],
 }
 
@@ -36,5 +39,11 @@ pub trait Force: Send + Sync {
     /// none.
     fn observables(&self, _config: &Configuration) -> Vec<(String, serde_json::Value)> {
         Vec::new()
+    }
+
+    /// The meshes this works on ([`MeshShape::ANY`] unless overridden); a scene pairing it
+    /// with a generator of another shape is refused before anything runs.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::ANY
     }
 }

@@ -6,11 +6,14 @@
 //! writers), the `inventory` plugin registry, RON scenes and the simulation loop.
 //!
 //! Core knows no physics of a particular model; the 3D vertex model lives in `epivm-plugins`.
+#![deny(missing_docs)]
 
 /// End-of-run analyses of the final state (e.g. stability).
 pub mod analysis;
 /// Boundary conditions as constraints or loads.
 pub mod boundary;
+/// Which meshes a component works on, and the check of a scene's pairs.
+pub mod compatibility;
 /// Exact constraints given as sparse residual rows.
 pub mod constraint;
 /// Errors and divergence diagnoses.
@@ -68,6 +71,7 @@ pub use inventory;
 pub mod prelude {
     pub use crate::analysis::{Analysis, AnalysisContext, AnalysisReport};
     pub use crate::boundary::BoundaryCondition;
+    pub use crate::compatibility::MeshShape;
     pub use crate::constraint::{Constraint, ConstraintRows};
     pub use crate::error::{ConfigError, Diagnosis, EpivmError};
     pub use crate::force::{Configuration, Force};

@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 
 use crate::analysis::{Analysis, AnalysisContext};
 use crate::boundary::BoundaryCondition;
+use crate::compatibility::{check_pair, MeshShape};
 use crate::constraint::Constraint;
 use crate::error::{ConfigError, Diagnosis, EpivmError};
 use crate::force::Force;
@@ -90,14 +91,31 @@ impl Simulation {
 
         let mut modifiers: Vec<Box<dyn Modifier>> =
             build_all("modifiers", named(&scene.modifiers))?;
-        for modifier in &mut modifiers {
-            modifier.setup(&mut population)?;
-        }
         let mut forces: Vec<Box<dyn Force>> = build_all("forces", named(&scene.forces))?;
         let mut constraints: Vec<Box<dyn Constraint>> =
             build_all("constraints", named(&scene.constraints))?;
         let conditions: Vec<Box<BoundaryCondition>> =
             build_all("boundary_conditions", named(&scene.boundary_conditions))?;
+        // Refuse a component that does not work on this mesh before any of them runs.
+        let shape = MeshShape::of(&MeshIndex::build(&population.mesh));
+        let check = |list: &str, specs: &[ComponentSpec], accepts: Vec<&[MeshShape]>| {
+            let mut pairs = specs.iter().zip(accepts).enumerate();
+            pairs.try_for_each(|(i, (spec, accepts))| {
+                let field = format!("{list}[{i}].name");
+                check_pair(&scene.generator.name, shape, &spec.name, &field, accepts)
+            })
+        };
+        let accepts = modifiers.iter().map(|m| m.requires()).collect();
+        check("modifiers", &scene.modifiers, accepts)?;
+        let accepts = forces.iter().map(|f| f.requires()).collect();
+        check("forces", &scene.forces, accepts)?;
+        let accepts = constraints.iter().map(|c| c.requires()).collect();
+        check("constraints", &scene.constraints, accepts)?;
+        let accepts = conditions.iter().map(|c| c.requires()).collect();
+        check("boundary_conditions", &scene.boundary_conditions, accepts)?;
+        for modifier in &mut modifiers {
+            modifier.setup(&mut population)?;
+        }
         for condition in conditions {
             match *condition {
                 BoundaryCondition::Constraint(c) => constraints.push(c),
