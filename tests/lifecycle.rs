@@ -159,10 +159,13 @@ struct Touch {
     report: bool,
 }
 
-impl Modifier for Touch {
-    fn name(&self) -> &str {
+impl Named for Touch {
+    fn name(&self) -> &'static str {
         "touch"
     }
+}
+
+impl Modifier for Touch {
     fn update_population(&mut self, context: &mut PopulationContext) -> Result<Changes, Diagnosis> {
         if context.step % self.every != 0 {
             return Ok(Changes::none());

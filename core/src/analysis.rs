@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 
 use crate::modifier::CellData;
 use crate::population::Population;
+use crate::register::Named;
 use crate::system::System;
 
 /// What an analysis gets: the assembled system and the final state of a run that did not diverge.
@@ -28,11 +29,8 @@ pub struct AnalysisReport {
     pub cell_data: CellData,
 }
 
-/// An end-of-run analysis of the final state.
-pub trait Analysis: Send {
-    /// The registered plugin name.
-    fn name(&self) -> &str;
-
+/// An end-of-run analysis of the final state (its name comes from `register!`).
+pub trait Analysis: Named + Send {
     /// Analyses the final state; failures belong in the report (a summary entry), not a panic.
     fn analyse(&mut self, context: AnalysisContext) -> AnalysisReport;
 }

@@ -2,11 +2,10 @@
 
 use crate::error::ConfigError;
 use crate::population::Population;
+use crate::register::Named;
 
 /// Builds an initial population (mesh and per-cell properties).
-pub trait Generator: Send + Sync {
-    /// The registered plugin name.
-    fn name(&self) -> &str;
-    /// Builds the population; `seed` drives any random perturbation (same seed, same mesh).
+pub trait Generator: Named + Send + Sync {
+    /// The initial population; `seed` drives any randomness.
     fn generate(&self, seed: u64) -> Result<Population, ConfigError>;
 }

@@ -7,6 +7,7 @@ use crate::compatibility::MeshShape;
 use crate::error::{ConfigError, Diagnosis};
 use crate::mesh::MeshIndex;
 use crate::population::{CellProperties, Population};
+use crate::register::Named;
 use crate::summary::Summary;
 
 /// Read-only view of the simulation handed to modifier hooks.
@@ -173,10 +174,7 @@ pub type CellData = Vec<(String, CellValues)>;
 
 /// A hook into the simulation loop (patterning, schedules, topology changes, observables, event
 /// detection, ...).
-pub trait Modifier: Send {
-    /// The registered plugin name.
-    fn name(&self) -> &str;
-
+pub trait Modifier: Named + Send {
     /// Before forces read their parameters: may change per-cell properties.
     fn setup(&mut self, _population: &mut Population) -> Result<(), ConfigError> {
         Ok(())

@@ -4,6 +4,7 @@ use nalgebra::Vector3;
 
 use crate::error::Diagnosis;
 use crate::modifier::Changes;
+use crate::register::Named;
 use crate::system::System;
 
 /// The evolving state a solver works on.
@@ -38,10 +39,7 @@ pub struct StepReport {
 }
 
 /// A relaxation or dynamics method.
-pub trait Solver: Send {
-    /// The registered plugin name (`summary.json`'s `solver`).
-    fn name(&self) -> &str;
-
+pub trait Solver: Named + Send {
     /// Evaluates the initial state (after the constraints were restored).
     fn initialize(
         &mut self,

@@ -15,8 +15,8 @@ use crate::hessian::TangentHessian;
 use crate::lanczos::{lowest_eigenpairs, Eigenpairs, LanczosOptions};
 use crate::mesh::MeshIndex;
 use crate::modifier::CellValues;
-use crate::params::{ParamSpec, Params};
-use crate::registry::Plugin;
+use crate::params::Params;
+use crate::register::FromParams;
 use crate::system::System;
 
 type V3 = Vector3<f64>;
@@ -150,7 +150,7 @@ pub fn lowest_modes(
 
 /// The parameters of the `stability` analysis; also the scene's `stability: Some((...))`
 /// shorthand for `analyses: [(name: "stability", params: (...))]`.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct StabilitySpec {
     /// Number of lowest eigenvalues.
@@ -203,10 +203,6 @@ impl StabilityAnalysis {
 }
 
 impl Analysis for StabilityAnalysis {
-    fn name(&self) -> &str {
-        "stability"
-    }
-
     fn analyse(&mut self, context: AnalysisContext) -> AnalysisReport {
         let spec = &self.spec;
         let options = LanczosOptions {
@@ -230,20 +226,12 @@ impl Analysis for StabilityAnalysis {
     }
 }
 
-inventory::submit! {
-    Plugin::<dyn Analysis> {
-        name: "stability",
-        description: "lowest eigenvalues of the constrained Hessian at the final state (Lanczos, rigid motions deflated); the modes as cell vectors mode_k",
-        params: &[
-            ParamSpec { name: "modes", kind: "u32", default: Some("3"), description: "number of lowest eigenvalues (at least 1)" },
-            ParamSpec { name: "tolerance", kind: "f64", default: Some("1e-8"), description: "Lanczos residual bound relative to the spectrum's scale" },
-            ParamSpec { name: "max_iterations", kind: "u32", default: Some("1500"), description: "most Lanczos vectors (each one Hessian product, two gradient evaluations)" },
-            ParamSpec { name: "write_modes", kind: "bool", default: Some("true"), description: "add the modes to the final VTK frame as cell vectors mode_1, mode_2, ..." },
-        ],
-        build: |params| {
-            let spec: StabilitySpec = params.parse()?;
-            spec.validate(params)?;
-            Ok(Box::new(StabilityAnalysis::new(spec)))
-        },
+impl FromParams for StabilityAnalysis {
+    type Params = StabilitySpec;
+    fn from_params(spec: StabilitySpec, at: &Params) -> Result<Self, ConfigError> {
+        spec.validate(at)?;
+        Ok(StabilityAnalysis::new(spec))
     }
 }
+
+crate::register!(Analysis, StabilityAnalysis, "stability", "lowest eigenvalues of the constrained Hessian at the final state (Lanczos, rigid motions deflated); the modes as cell vectors mode_k");

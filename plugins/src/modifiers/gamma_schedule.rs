@@ -16,25 +16,33 @@
 
 use epivm_core::geometry::cell_vertex_mean;
 use epivm_core::prelude::*;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use crate::vertex_model::properties::{GAMMA_APICAL, GAMMA_BASAL, GAMMA_LATERAL};
 
-/// The parameters as written in a scene.
-#[derive(Debug, Clone, Deserialize)]
+/// The parameters of `gamma_schedule`, as written in a scene.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
-struct ScheduleParams {
+pub struct ScheduleParams {
+    /// The scheduled tension: gamma_apical, gamma_basal or gamma_lateral.
     #[serde(default = "apical")]
-    property: String,
+    pub property: String,
+    /// Dense indices of the generated mesh's patch cells (empty: no list).
     #[serde(default)]
-    cells: Vec<usize>,
+    pub cells: Vec<u64>,
+    /// Centre of the disc patch.
     #[serde(default)]
-    centre: [f64; 3],
+    pub centre: [f64; 3],
+    /// Radius of the disc patch (cells by vertex mean); 0: no disc.
     #[serde(default)]
-    radius: f64,
-    knots: Vec<(f64, f64)>,
+    pub radius: f64,
+    /// (at, value) knots of the piecewise linear schedule, `at` strictly increasing.
+    #[schemars(example = vec![(0.0, 1.0), (100.0, 1.5)])]
+    pub knots: Vec<(f64, f64)>,
+    /// What `at` counts: "steps" or "time".
     #[serde(default = "steps")]
-    clock: String,
+    pub clock: String,
 }
 
 fn apical() -> String {
@@ -129,10 +137,6 @@ impl GammaSchedule {
 }
 
 impl Modifier for GammaSchedule {
-    fn name(&self) -> &str {
-        "gamma_schedule"
-    }
-
     fn setup(&mut self, population: &mut Population) -> Result<(), ConfigError> {
         let index = MeshIndex::build(&population.mesh);
         let x = index.gather_positions(&population.mesh);
@@ -185,83 +189,67 @@ impl Modifier for GammaSchedule {
     }
 }
 
-fn build(params: &Params) -> Result<Box<dyn Modifier>, ConfigError> {
-    let p: ScheduleParams = params.parse()?;
-    let property = match p.property.as_str() {
-        GAMMA_APICAL => GAMMA_APICAL,
-        GAMMA_BASAL => GAMMA_BASAL,
-        GAMMA_LATERAL => GAMMA_LATERAL,
-        other => {
-            return Err(params.error(
-                "property",
-                format!("`{other}`: must be gamma_apical, gamma_basal or gamma_lateral"),
-            ))
-        }
-    };
-    let clock = match p.clock.as_str() {
-        "steps" => Clock::Steps,
-        "time" => Clock::Time,
-        other => {
-            return Err(params.error("clock", format!("`{other}`: must be \"steps\" or \"time\"")))
-        }
-    };
-    if p.knots.is_empty() {
-        return Err(params.error("knots", "needs at least one (at, value) knot"));
-    }
-    for (i, &(at, value)) in p.knots.iter().enumerate() {
-        params.require_non_negative(&format!("knots[{i}].at"), at)?;
-        params.require_positive(&format!("knots[{i}].value"), value)?;
-        if i > 0 && at <= p.knots[i - 1].0 {
-            return Err(params.error(
-                &format!("knots[{i}].at"),
-                "knots must be in strictly increasing order of `at`",
-            ));
-        }
-    }
-    let disc = p.radius != 0.0;
-    let patch = match (p.cells.is_empty(), disc) {
-        (true, false) => Patch::All,
-        (true, true) => {
-            let r = p.radius;
-            params.require_positive("radius", r)?;
-            if !p.centre.iter().all(|c| c.is_finite()) {
-                return Err(params.error("centre", "must be finite"));
+impl FromParams for GammaSchedule {
+    type Params = ScheduleParams;
+    fn from_params(p: ScheduleParams, at: &Params) -> Result<Self, ConfigError> {
+        let property = match p.property.as_str() {
+            GAMMA_APICAL => GAMMA_APICAL,
+            GAMMA_BASAL => GAMMA_BASAL,
+            GAMMA_LATERAL => GAMMA_LATERAL,
+            other => {
+                return Err(at.error(
+                    "property",
+                    format!("`{other}`: must be gamma_apical, gamma_basal or gamma_lateral"),
+                ))
             }
-            Patch::Disc {
-                centre: Vector3::from(p.centre),
-                radius: r,
+        };
+        let clock = match p.clock.as_str() {
+            "steps" => Clock::Steps,
+            "time" => Clock::Time,
+            other => {
+                return Err(at.error("clock", format!("`{other}`: must be \"steps\" or \"time\"")))
+            }
+        };
+        if p.knots.is_empty() {
+            return Err(at.error("knots", "needs at least one (at, value) knot"));
+        }
+        for (i, &(when, value)) in p.knots.iter().enumerate() {
+            at.require_non_negative(&format!("knots[{i}].at"), when)?;
+            at.require_positive(&format!("knots[{i}].value"), value)?;
+            if i > 0 && when <= p.knots[i - 1].0 {
+                return Err(at.error(
+                    &format!("knots[{i}].at"),
+                    "knots must be in strictly increasing order of `at`",
+                ));
             }
         }
-        (false, false) => Patch::Cells(p.cells),
-        (false, true) => {
-            return Err(params.error(
-                "cells",
-                "give `cells` or a disc (`centre`, `radius`), not both",
-            ))
-        }
-    };
-    Ok(Box::new(GammaSchedule::new(
-        property, patch, p.knots, clock,
-    )))
-}
-
-inventory::submit! {
-    Plugin::<dyn Modifier> {
-        name: "gamma_schedule",
-        description: "piecewise linear schedule (in steps or time) of gamma_apical (or gamma_basal / gamma_lateral) on a patch of cells: a list, a disc, or all",
-        params: &[
-            ParamSpec { name: "property", kind: "string", default: Some("\"gamma_apical\""), description: "gamma_apical, gamma_basal or gamma_lateral" },
-            ParamSpec { name: "cells", kind: "[u32]", default: Some("[]"), description: "dense indices of the generated mesh's patch cells" },
-            ParamSpec { name: "centre", kind: "[f64; 3]", default: Some("(0, 0, 0)"), description: "centre of the disc patch" },
-            ParamSpec { name: "radius", kind: "f64", default: Some("0"), description: "radius of the disc patch (cells by vertex mean); 0: no disc" },
-            ParamSpec { name: "knots", kind: "[(f64, f64)]", default: None, description: "(at, value) knots of the piecewise linear schedule, at strictly increasing" },
-            ParamSpec { name: "clock", kind: "string", default: Some("\"steps\""), description: "what `at` counts: \"steps\" or \"time\"" },
-        ],
-        build,
+        let disc = p.radius != 0.0;
+        let patch = match (p.cells.is_empty(), disc) {
+            (true, false) => Patch::All,
+            (true, true) => {
+                let r = p.radius;
+                at.require_positive("radius", r)?;
+                if !p.centre.iter().all(|c| c.is_finite()) {
+                    return Err(at.error("centre", "must be finite"));
+                }
+                Patch::Disc {
+                    centre: Vector3::from(p.centre),
+                    radius: r,
+                }
+            }
+            (false, false) => Patch::Cells(p.cells.iter().map(|&c| c as usize).collect()),
+            (false, true) => {
+                return Err(at.error(
+                    "cells",
+                    "give `cells` or a disc (`centre`, `radius`), not both",
+                ))
+            }
+        };
+        Ok(GammaSchedule::new(property, patch, p.knots, clock))
     }
 }
 
-use epivm_core::inventory;
+epivm_core::register!(Modifier, GammaSchedule, "gamma_schedule", "piecewise linear schedule (in steps or time) of gamma_apical (or gamma_basal / gamma_lateral) on a patch of cells: a list, a disc, or all");
 
 #[cfg(test)]
 mod tests {
@@ -341,7 +329,8 @@ mod tests {
     fn bad_schedules_are_refused_naming_the_field() {
         let error = |text: &str| {
             let value: ron::Value = ron::from_str(text).unwrap();
-            build(&Params::new(value, "modifiers[0].params"))
+            let params = Params::new(value, "modifiers[0].params");
+            epivm_core::registry::build::<dyn Modifier>("gamma_schedule", &params, "name")
                 .err()
                 .unwrap()
                 .to_string()

@@ -1,21 +1,21 @@
 //! Plugin parameters: a RON value from the scene, parsed into the plugin's own serde struct.
+//!
+//! The struct is also the parameters' documentation: [`schema`] derives each plugin's table
+//! from its `schemars::JsonSchema`, and [`fields`] reads the fields its `Deserialize` accepts,
+//! so that tests can prove the two agree.
 
-use serde::de::DeserializeOwned;
+use serde::de::{DeserializeOwned, Deserializer, IntoDeserializer};
+use serde::Deserialize;
+
+/// The fields a parameter type's `Deserialize` accepts, and the type each reads.
+pub mod fields;
+/// Parameter tables derived from a parameter type's JSON schema.
+pub mod schema;
+
+pub use fields::{accepted_fields, AcceptedField};
+pub use schema::{param_specs, schema_of, ParamSpec};
 
 use crate::error::ConfigError;
-
-/// One documented parameter of a plugin (its schema entry).
-#[derive(Debug, Clone, Copy, serde::Serialize)]
-pub struct ParamSpec {
-    /// The field name in the scene.
-    pub name: &'static str,
-    /// `f64`, `u32`, `bool`, `string`, `[f64; 3]`, ...
-    pub kind: &'static str,
-    /// Default as written in a scene, or `None` when required.
-    pub default: Option<&'static str>,
-    /// One line on what it does and its range.
-    pub description: &'static str,
-}
 
 /// The raw parameters of one scene component, with the field path used in errors.
 #[derive(Debug, Clone)]
@@ -25,7 +25,7 @@ pub struct Params {
 }
 
 impl Params {
-    /// Parameters `value` found at `field` (`params: ()` counts as none).
+    /// Wraps a scene value; `field` is its path in the scene, used in errors.
     pub fn new(value: ron::Value, field: impl Into<String>) -> Self {
         // `params: ()` reads as the unit value; it means "no parameters", like `{}`.
         let value = match value {
@@ -82,4 +82,32 @@ impl Params {
             Err(self.error(name, format!("must be a non-negative number, got {value}")))
         }
     }
+}
+
+/// Reads an option written as a string in scenes (`action: "stop"`) into an enum of unit
+/// variants: use as `#[serde(deserialize_with = "epivm_core::params::named")]` on the field.
+///
+/// RON's untyped values lose bare enum names, so the enum cannot be read directly; its own
+/// `Deserialize` (with `#[serde(rename_all = ...)]`) still decides the names, and its
+/// `JsonSchema` lists them, so the documented and accepted names are one list.
+pub fn named<'de, D, T>(deserializer: D) -> Result<T, D::Error>
+where
+    D: Deserializer<'de>,
+    T: DeserializeOwned + schemars::JsonSchema,
+{
+    let name = String::deserialize(deserializer)?;
+    let parsed: Result<T, serde::de::value::Error> =
+        T::deserialize(name.as_str().into_deserializer());
+    parsed.map_err(|_| {
+        let schema = schema_of::<T>();
+        let names: Vec<&str> = schema
+            .get("enum")
+            .and_then(serde_json::Value::as_array)
+            .map(|names| names.iter().filter_map(serde_json::Value::as_str).collect())
+            .unwrap_or_default();
+        serde::de::Error::custom(format!(
+            "unknown option `{name}`: expected {}",
+            names.join(" | ")
+        ))
+    })
 }
