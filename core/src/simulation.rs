@@ -13,6 +13,7 @@ use crate::constraint::Constraint;
 use crate::error::{ConfigError, Diagnosis, EpivmError};
 use crate::force::Force;
 use crate::generator::Generator;
+use crate::lifecycle::{Lifecycle, Run};
 use crate::mesh::{validate, MeshIndex};
 use crate::modifier::{CellData, Modifier, StepContext};
 use crate::params::Params;
@@ -38,6 +39,8 @@ pub struct Progress {
     pub max_force: f64,
     /// The time step (or step length) the solver took last.
     pub dt: f64,
+    /// Events so far, by kind (empty until a modifier records one).
+    pub events: Vec<(String, usize)>,
 }
 
 struct ScheduledWriter {
@@ -60,6 +63,8 @@ pub struct Simulation {
     writers: Vec<ScheduledWriter>,
     analyses: Vec<Box<dyn Analysis>>,
     stop: StoppingRule,
+    /// Population changes between steps: re-index, re-set-up, solver reset, events.
+    lifecycle: Lifecycle,
     /// Cell arrays for the final frame from the analyses (e.g. the stability modes).
     analysis_cell_data: CellData,
     /// The solver's inner iterations summed over the steps so far (`Summary::iterations`).
@@ -124,6 +129,7 @@ impl Simulation {
         let index = MeshIndex::build(&population.mesh);
         let mut positions = index.gather_positions(&population.mesh);
         validate(&index, &positions)?;
+        let lifecycle = Lifecycle::new(&index, &positions);
         let mut system = System::new(index, forces, constraints);
         system.setup(&population, &positions)?;
         system.initial_positions(&mut positions);
@@ -166,6 +172,7 @@ impl Simulation {
             writers,
             analyses,
             stop,
+            lifecycle,
             analysis_cell_data: Vec::new(),
             iterations: 0,
         })
@@ -294,18 +301,35 @@ impl Simulation {
             for m in &mut self.modifiers {
                 m.after_step(&context)?;
             }
+            let run = Run {
+                population: &mut self.population,
+                system: &mut self.system,
+                state: &mut self.state,
+                solver: self.solver.as_mut(),
+            };
+            let changed = self.lifecycle.update_population(&mut self.modifiers, run)?;
+            if let Some(report) = &changed {
+                *last = report.clone();
+            }
             progress(&Progress {
                 step: self.state.step,
                 max_steps: self.stop.max_steps,
                 energy: last.energy,
                 max_force: last.max_force,
                 dt: last.dt,
+                events: (self.lifecycle.events().iter())
+                    .map(|(kind, record)| (kind.clone(), record.count))
+                    .collect(),
             });
-            *converged = last.max_force < self.stop.max_force
-                || self
-                    .stop
-                    .energy_change
-                    .is_some_and(|de| (last.energy - previous_energy).abs() < de);
+            let (step, time) = (self.state.step, self.state.time);
+            let pending = self.modifiers.iter().any(|m| m.pending(step, time));
+            *converged = !pending
+                && (last.max_force < self.stop.max_force
+                    || changed.is_none()
+                        && self
+                            .stop
+                            .energy_change
+                            .is_some_and(|de| (last.energy - previous_energy).abs() < de));
             if !*converged && self.writers.iter().any(|w| w.every > 0) {
                 self.population_from_state();
                 self.write_frame(false)?;
@@ -356,6 +380,7 @@ impl Simulation {
             threads: rayon::current_num_threads(),
             seed: self.scene.seed,
             epivm_version: env!("CARGO_PKG_VERSION").to_owned(),
+            events: self.lifecycle.events().clone(),
             observables: Default::default(),
         }
     }
@@ -363,6 +388,18 @@ impl Simulation {
     /// Positions of the current state in index order.
     pub fn positions(&self) -> &[Vector3<f64>] {
         &self.state.positions
+    }
+
+    /// Adds a modifier built in code (not named in the scene) after the scene's, before the run.
+    /// Its `setup` runs now and the forces and constraints are set up again, on the reference
+    /// geometry, so they see what it set.
+    pub fn add_modifier(&mut self, mut modifier: Box<dyn Modifier>) -> Result<(), EpivmError> {
+        modifier.setup(&mut self.population)?;
+        let (population, system) = (&mut self.population, &mut self.system);
+        self.lifecycle
+            .setup(population, system, &self.state.positions)?;
+        self.modifiers.push(modifier);
+        Ok(())
     }
 }
 

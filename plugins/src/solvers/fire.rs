@@ -177,6 +177,21 @@ impl Solver for Fire {
         Ok(report)
     }
 
+    /// After a population change the velocities belong to the old energy (and, after a topology
+    /// change, to another index): FIRE restarts from rest with α = `alpha_start` and its
+    /// downhill/uphill counts cleared, keeping the Δt it had reached (no f_dec penalty: the
+    /// change was not an overshoot).
+    fn reset(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        _changes: &Changes,
+    ) -> Result<StepReport, Diagnosis> {
+        self.alpha = self.params.alpha_start;
+        (self.downhill, self.uphill, self.uphill_rise) = (0, 0, 0.0);
+        self.initialize(system, state)
+    }
+
     fn step(
         &mut self,
         system: &mut System,

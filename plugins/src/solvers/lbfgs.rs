@@ -191,6 +191,19 @@ impl Solver for Lbfgs {
         Ok(report)
     }
 
+    /// After a population change the curvature pairs belong to the old energy (and, after a
+    /// topology change, to another index): they are dropped. The scale γ of H₀ is kept, a
+    /// local change leaving the typical curvature as it was.
+    fn reset(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        _changes: &Changes,
+    ) -> Result<StepReport, Diagnosis> {
+        self.pairs.clear();
+        self.initialize(system, state)
+    }
+
     fn step(
         &mut self,
         system: &mut System,

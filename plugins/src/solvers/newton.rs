@@ -159,6 +159,21 @@ impl Solver for Newton {
         Ok(report)
     }
 
+    /// After a population change the Hessian is measured anew at the new state. The trust radius
+    /// is kept after a change of properties or positions (the energy moved smoothly) and set
+    /// back to `initial_radius` after a topology change (a new local problem).
+    fn reset(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        changes: &Changes,
+    ) -> Result<StepReport, Diagnosis> {
+        if changes.topology {
+            self.radius = self.params.initial_radius;
+        }
+        self.initialize(system, state)
+    }
+
     fn step(
         &mut self,
         system: &mut System,

@@ -64,6 +64,18 @@ impl Solver for OverdampedEuler {
         Ok(report)
     }
 
+    /// Euler keeps no memory of the energy but the current measurement, measured anew; the
+    /// time step it had reached is kept (a step that is too long after the change is rejected
+    /// and shortened as at any step).
+    fn reset(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        _changes: &Changes,
+    ) -> Result<StepReport, Diagnosis> {
+        self.initialize(system, state)
+    }
+
     fn step(
         &mut self,
         system: &mut System,
