@@ -9,6 +9,7 @@ use slotmap::SecondaryMap;
 
 use super::handles::{CellHandle, FaceHandle, VertexHandle};
 use super::storage::{FaceKind, Mesh, Side};
+use super::validity::MeshKind;
 
 /// Marker for "no cell" in [`MeshIndex::face_cells`].
 pub const NO_CELL: u32 = u32::MAX;
@@ -17,6 +18,8 @@ pub const NO_CELL: u32 = u32::MAX;
 #[derive(Clone, Debug, Default)]
 pub struct MeshIndex {
     pub topology_version: u64,
+    /// The rules the mesh obeys (copied from [`Mesh::kind`]).
+    pub kind: MeshKind,
     pub vertex_handles: Vec<VertexHandle>,
     pub vertex_side: Vec<Side>,
     /// Dense index of the apical/basal twin of each vertex (`u32::MAX` if unpaired).
@@ -42,6 +45,7 @@ impl MeshIndex {
     pub fn build(mesh: &Mesh) -> Self {
         let mut index = MeshIndex {
             topology_version: mesh.topology_version(),
+            kind: mesh.kind(),
             ..Default::default()
         };
         for (handle, vertex) in mesh.vertices() {

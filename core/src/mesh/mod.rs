@@ -1,18 +1,26 @@
-//! The monolayer vertex mesh: storage with stable handles, a dense index for kernels, and validity checks.
+//! The monolayer vertex mesh: storage with stable handles, incremental adjacency, mutators, a
 
+/// Incremental face → cells and vertex → faces adjacency.
+pub mod adjacency;
 /// Generational handles for vertices, faces and cells.
 pub mod handles;
 /// Dense, index-based snapshot of the topology used by the numeric kernels.
 pub mod index;
+/// Mesh mutators: remove, edit loops and face sets, split and merge edges.
+pub mod mutate;
 /// The cell-neighbour graph (petgraph), rings and topological defects.
 pub mod neighbours;
 /// Slot-map storage of vertices, faces and cells ("Set + Handle").
 pub mod storage;
-/// Structural validity checks (closed, outward, quads, pairing, no dangling vertex).
+/// Structural validity checks: generic rules and the rules of a mesh kind.
 pub mod validity;
 
+pub use adjacency::Adjacency;
 pub use handles::{CellHandle, FaceHandle, VertexHandle};
 pub use index::MeshIndex;
+pub use mutate::MeshEditError;
 pub use neighbours::{cell_sides, defect_cells, NeighbourGraph};
 pub use storage::{Cell, Face, FaceKind, Mesh, OrientedFace, Side, Vertex};
-pub use validity::{validate, ValidityError};
+pub use validity::{
+    check_after_operation, euler_characteristic, validate, MeshKind, TopologyRules, ValidityError,
+};

@@ -3,12 +3,27 @@
 //! Handles survive removals (T1 transitions, division and extrusion remove and add elements), so
 //! per-cell data kept in `SecondaryMap`s stays attached to the right cell. Numeric kernels never
 //! walk the slot maps: they use the dense [`MeshIndex`](super::MeshIndex) built from them.
+//!
+//! # Positions
+//! Each vertex stores its position. During a solve the dense state array (index order) is the
+//! authoritative copy and the mesh's copy goes stale; the run writes the state back into the mesh
+//! (`MeshIndex::scatter_positions`) before every output frame and before every hook that may
+//! change the topology, and gathers it again afterwards. Topology operations (T1, ...) therefore
+//! read and write the mesh's positions: they are the only ones a mesh edit can keep meaningful,
+//! since the dense array's order dies with the old index.
+//!
+//! # Adjacency
+//! The mesh keeps face → cells and vertex → faces (edge → faces derived from it) up to date in
+//! every mutator (see [`Adjacency`]); nothing outside this module can edit a face or a cell
+//! except through `Mesh`'s methods, so the adjacency cannot go stale.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use slotmap::SlotMap;
 
+use super::adjacency::Adjacency;
 use super::handles::{CellHandle, FaceHandle, VertexHandle};
+use super::validity::MeshKind;
 
 /// Which sheet of the monolayer a vertex lies on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -67,15 +82,36 @@ pub struct Cell {
 /// The monolayer mesh ("Set + Handle" storage).
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
-    vertices: SlotMap<VertexHandle, Vertex>,
-    faces: SlotMap<FaceHandle, Face>,
-    cells: SlotMap<CellHandle, Cell>,
-    topology_version: u64,
+    pub(super) vertices: SlotMap<VertexHandle, Vertex>,
+    pub(super) faces: SlotMap<FaceHandle, Face>,
+    pub(super) cells: SlotMap<CellHandle, Cell>,
+    pub(super) adjacency: Adjacency,
+    pub(super) kind: MeshKind,
+    pub(super) topology_version: u64,
 }
 
 impl Mesh {
+    /// An empty monolayer mesh.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// An empty mesh whose validity follows the rules of `kind` (a generator's choice).
+    pub fn with_kind(kind: MeshKind) -> Self {
+        Self {
+            kind,
+            ..Self::default()
+        }
+    }
+
+    /// Which topology rules this mesh obeys (monolayer or plain closed surface).
+    pub fn kind(&self) -> MeshKind {
+        self.kind
+    }
+
+    /// The incremental adjacency (face → cells, vertex → faces).
+    pub fn adjacency(&self) -> &Adjacency {
+        &self.adjacency
     }
 
     /// Incremented on every topological change; caches compare it to know when to rebuild.
@@ -100,6 +136,8 @@ impl Mesh {
             twin: Some(a),
         });
         self.vertices[a].twin = Some(b);
+        self.adjacency.add_vertex(a);
+        self.adjacency.add_vertex(b);
         self.topology_version += 1;
         (a, b)
     }
@@ -107,53 +145,78 @@ impl Mesh {
     /// Adds a vertex with no twin (closed surfaces that are not monolayers, e.g. elastic shells).
     pub fn add_vertex(&mut self, position: Vector3<f64>, side: Side) -> VertexHandle {
         self.topology_version += 1;
-        self.vertices.insert(Vertex {
+        let v = self.vertices.insert(Vertex {
             position,
             side,
             twin: None,
-        })
+        });
+        self.adjacency.add_vertex(v);
+        v
     }
 
+    /// Adds a face with the given vertex loop (its order defines the normal).
     pub fn add_face(&mut self, kind: FaceKind, vertices: Vec<VertexHandle>) -> FaceHandle {
         self.topology_version += 1;
-        self.faces.insert(Face { kind, vertices })
+        let face = self.faces.insert(Face { kind, vertices });
+        self.adjacency
+            .add_face(face, &self.faces[face].vertices, &self.vertices);
+        face
     }
 
+    /// Adds a cell bounded by the given oriented faces.
     pub fn add_cell(&mut self, faces: Vec<OrientedFace>) -> CellHandle {
         self.topology_version += 1;
-        self.cells.insert(Cell { faces })
+        let cell = self.cells.insert(Cell { faces });
+        for oriented in &self.cells[cell].faces {
+            self.adjacency.add_face_cell(oriented.face, cell);
+        }
+        cell
     }
 
-    /// Removes a cell (its faces stay: neighbours may share them).
+    /// Removes a cell (its faces stay: neighbours may share them; remove them with
+    /// [`Mesh::remove_face`] once no cell uses them).
     pub fn remove_cell(&mut self, cell: CellHandle) -> Option<Cell> {
         self.topology_version += 1;
-        self.cells.remove(cell)
+        let removed = self.cells.remove(cell)?;
+        for oriented in &removed.faces {
+            self.adjacency.remove_face_cell(oriented.face, cell);
+        }
+        Some(removed)
     }
 
+    /// The vertex behind a handle (`None` once removed).
     pub fn vertex(&self, v: VertexHandle) -> Option<&Vertex> {
         self.vertices.get(v)
     }
+    /// The face behind a handle (`None` once removed).
     pub fn face(&self, f: FaceHandle) -> Option<&Face> {
         self.faces.get(f)
     }
+    /// The cell behind a handle (`None` once removed).
     pub fn cell(&self, c: CellHandle) -> Option<&Cell> {
         self.cells.get(c)
     }
+    /// All vertices in slot order (deterministic for a given history of edits).
     pub fn vertices(&self) -> impl Iterator<Item = (VertexHandle, &Vertex)> {
         self.vertices.iter()
     }
+    /// All faces in slot order.
     pub fn faces(&self) -> impl Iterator<Item = (FaceHandle, &Face)> {
         self.faces.iter()
     }
+    /// All cells in slot order.
     pub fn cells(&self) -> impl Iterator<Item = (CellHandle, &Cell)> {
         self.cells.iter()
     }
+    /// Number of live vertices.
     pub fn vertex_count(&self) -> usize {
         self.vertices.len()
     }
+    /// Number of live faces.
     pub fn face_count(&self) -> usize {
         self.faces.len()
     }
+    /// Number of live cells.
     pub fn cell_count(&self) -> usize {
         self.cells.len()
     }

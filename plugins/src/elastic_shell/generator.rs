@@ -108,7 +108,8 @@ impl Generator for TriangulatedShell {
         let geometry = shell_geometry(self.h as u32, self.k as u32)
             .map_err(|e| ConfigError::new("generator.params", e))?;
         let mut rng = SplitMix64::new(seed);
-        let mut mesh = Mesh::new();
+        // A plain closed surface: held to the generic validity rules, not a monolayer's.
+        let mut mesh = Mesh::with_kind(MeshKind::Surface);
         let vertices: Vec<VertexHandle> = geometry
             .points
             .iter()
