@@ -1,4 +1,5 @@
 //! The monolayer vertex mesh: storage with stable handles, incremental adjacency, mutators, a
+//! dense index for kernels, validity checks and the T1 transition.
 
 /// Incremental face → cells and vertex → faces adjacency.
 pub mod adjacency;
@@ -12,6 +13,8 @@ pub mod mutate;
 pub mod neighbours;
 /// Slot-map storage of vertices, faces and cells ("Set + Handle").
 pub mod storage;
+/// The T1 transition (neighbour exchange) of a monolayer, in both sheets at once.
+pub mod t1;
 /// Structural validity checks: generic rules and the rules of a mesh kind.
 pub mod validity;
 
@@ -21,6 +24,7 @@ pub use index::MeshIndex;
 pub use mutate::MeshEditError;
 pub use neighbours::{cell_sides, defect_cells, NeighbourGraph};
 pub use storage::{Cell, Face, FaceKind, Mesh, OrientedFace, Side, Vertex};
+pub use t1::{t1_transition, T1Lengths, T1Outcome, T1Refusal};
 pub use validity::{
     check_after_operation, euler_characteristic, validate, MeshKind, TopologyRules, ValidityError,
 };

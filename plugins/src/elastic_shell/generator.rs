@@ -5,6 +5,7 @@
 //! [−noise, noise]³ (units of the mean edge), seeded.
 
 use epivm_core::geometry::cell_volume;
+use epivm_core::mesh::MeshKind;
 use epivm_core::prelude::*;
 use epivm_core::rng::SplitMix64;
 use epivm_core::simulation::TARGET_VOLUME;
