@@ -4,8 +4,8 @@
 //! Every `Mesh` mutator updates these lists in O(local) work, so a topology operation asks "which
 //! cells share this face" or "which faces meet at this vertex" without rebuilding anything. The
 //! lists keep insertion order (never hash order), so they are deterministic for a given history
-//! of edits. [`Adjacency::rebuilt`] recomputes them from scratch; the validity check compares the
-//! two after every topology operation in debug builds.
+//! of edits. [`Adjacency::matches`] checks them against the faces and cells; the validity check
+//! runs it after every topology operation in debug builds.
 
 use slotmap::{SecondaryMap, SlotMap};
 
@@ -97,40 +97,72 @@ impl Adjacency {
         }
     }
 
-    /// The adjacency recomputed from scratch (what the incremental one must equal).
-    pub fn rebuilt(mesh: &Mesh) -> Self {
-        let mut adjacency = Adjacency::default();
-        for (v, _) in mesh.vertices() {
-            adjacency.add_vertex(v);
-        }
+    /// Whether the lists hold exactly what `mesh`'s faces and cells say (no allocation: every
+    /// face–vertex and cell–face incidence is found in the lists, and the list sizes add up).
+    pub fn matches(&self, mesh: &Mesh) -> bool {
+        let mut vertex_incidences = 0;
         for (f, face) in mesh.faces() {
-            adjacency.add_face(f, &face.vertices, &mesh.vertices);
-        }
-        for (c, cell) in mesh.cells() {
-            for oriented in &cell.faces {
-                adjacency.add_face_cell(oriented.face, c);
+            for (i, v) in face.vertices.iter().enumerate() {
+                if face.vertices[..i].contains(v) || !mesh.vertices.contains_key(*v) {
+                    continue;
+                }
+                vertex_incidences += 1;
+                if !self.vertex_faces(*v).contains(&f) {
+                    return false;
+                }
             }
         }
-        adjacency
-    }
-
-    /// Whether both hold the same sets (order within a list is history, not content).
-    pub fn same_sets(&self, other: &Adjacency) -> bool {
-        fn sorted<T: Ord + Copy>(list: &[T]) -> Vec<T> {
-            let mut list = list.to_vec();
-            list.sort_unstable();
-            list
+        let mut cell_incidences = 0;
+        for (c, cell) in mesh.cells() {
+            for oriented in &cell.faces {
+                if mesh.face(oriented.face).is_some() {
+                    cell_incidences += 1;
+                    if !self.face_cells(oriented.face).contains(&c) {
+                        return false;
+                    }
+                }
+            }
         }
-        self.face_cells.len() == other.face_cells.len()
-            && self.vertex_faces.len() == other.vertex_faces.len()
-            && self
-                .face_cells
-                .iter()
-                .all(|(f, cells)| sorted(cells) == sorted(other.face_cells(f)))
-            && self
-                .vertex_faces
-                .iter()
-                .all(|(v, faces)| sorted(faces) == sorted(other.vertex_faces(v)))
+        self.vertex_faces.len() == mesh.vertex_count()
+            && self.face_cells.len() == mesh.face_count()
+            && self.vertex_faces.values().map(Vec::len).sum::<usize>() == vertex_incidences
+            && self.face_cells.values().map(Vec::len).sum::<usize>() == cell_incidences
+    }
+}
+
+impl Adjacency {
+    /// Whether the lists are right around `cells`: for each of their faces, its cell list is
+    /// exactly the live cells that have it, and for each of its vertices, the vertex's face list
+    /// holds exactly live faces that contain it, this face among them. O(region).
+    pub fn matches_around(&self, mesh: &Mesh, cells: &[CellHandle]) -> bool {
+        for &c in cells {
+            let Some(cell) = mesh.cell(c) else {
+                return false;
+            };
+            for oriented in &cell.faces {
+                let f = oriented.face;
+                let Some(face) = mesh.face(f) else {
+                    return false;
+                };
+                let listed = self.face_cells(f);
+                let has_face = |d: &CellHandle| {
+                    mesh.cell(*d)
+                        .is_some_and(|d| d.faces.iter().any(|o| o.face == f))
+                };
+                if !listed.contains(&c) || !listed.iter().all(has_face) {
+                    return false;
+                }
+                for &v in &face.vertices {
+                    let faces = self.vertex_faces(v);
+                    let contains_v =
+                        |g: &FaceHandle| mesh.face(*g).is_some_and(|g| g.vertices.contains(&v));
+                    if !faces.contains(&f) || !faces.iter().all(contains_v) {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
     }
 }
 
@@ -218,18 +250,21 @@ mod tests {
         let mut both = vec![c0, c1];
         both.sort_unstable();
         assert_eq!(mesh.vertex_cells(v[2]), both);
-        assert!(mesh.adjacency().same_sets(&Adjacency::rebuilt(&mesh)));
+        assert!(mesh.adjacency().matches(&mesh));
 
         mesh.remove_cell(c0).unwrap();
         assert_eq!(mesh.face_cells(f0), &[c1]);
-        assert!(mesh.adjacency().same_sets(&Adjacency::rebuilt(&mesh)));
+        assert!(mesh.adjacency().matches(&mesh));
     }
 
     #[test]
-    fn same_sets_detects_a_difference() {
-        let (mesh, v, [f0, _], _) = two_triangles();
+    fn matches_detects_a_missing_or_extra_entry() {
+        let (mesh, v, [f0, f1], [c0, _]) = two_triangles();
         let mut stale = mesh.adjacency().clone();
         stale.remove_vertex_face(v[1], f0);
-        assert!(!stale.same_sets(&Adjacency::rebuilt(&mesh)));
+        assert!(!stale.matches(&mesh));
+        let mut extra = mesh.adjacency().clone();
+        extra.add_face_cell(f1, c0);
+        assert!(!extra.matches(&mesh));
     }
 }

@@ -11,6 +11,8 @@ pub mod index;
 pub mod mutate;
 /// The cell-neighbour graph (petgraph), rings and topological defects.
 pub mod neighbours;
+/// A region of cells copied into a mesh of its own (local validity checks).
+pub mod region;
 /// Slot-map storage of vertices, faces and cells ("Set + Handle").
 pub mod storage;
 /// The T1 transition (neighbour exchange) of a monolayer, in both sheets at once.
@@ -26,5 +28,6 @@ pub use neighbours::{cell_sides, defect_cells, NeighbourGraph};
 pub use storage::{Cell, Face, FaceKind, Mesh, OrientedFace, Side, Vertex};
 pub use t1::{t1_transition, T1Lengths, T1Outcome, T1Refusal};
 pub use validity::{
-    check_after_operation, euler_characteristic, validate, MeshKind, TopologyRules, ValidityError,
+    check_after_operation, check_region, euler_characteristic, region_euler_characteristic,
+    validate, MeshKind, TopologyRules, ValidityError,
 };

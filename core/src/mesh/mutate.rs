@@ -258,10 +258,10 @@ fn loop_has_any_edge(mesh: &Mesh, faces: &[FaceHandle], u: VertexHandle, v: Vert
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::{Adjacency, FaceKind, Side};
+    use crate::mesh::{FaceKind, Side};
 
     fn consistent(mesh: &Mesh) -> bool {
-        mesh.adjacency().same_sets(&Adjacency::rebuilt(mesh))
+        mesh.adjacency().matches(mesh)
     }
 
     /// Two quads sharing the edge 1–2: 0 1 2 3 and 1 4 5 2.

@@ -30,7 +30,9 @@
 //! bounds one cell), an edge with an end on the free boundary (no cell C or D: the exchange
 //! would have to change the boundary's shape, which a plain T1 does not define), an end shared
 //! by more than three cells, A or B with only 3 sides (it would be left with 2), C = D, and C and
-//! D already in contact (the exchange would give them two shared faces). Positions are read
+//! D already in contact (the exchange would give them two shared faces), and a new edge that
+//! would leave one of A, B, C, D inside out (tried first on a copy of the four cells: a
+//! non-positive volume or a face folded back into its cell). Positions are read
 //! from and written to the mesh: the run syncs them into the mesh before topology changes.
 
 use nalgebra::Vector3;
@@ -38,6 +40,7 @@ use nalgebra::Vector3;
 use super::handles::{CellHandle, FaceHandle, VertexHandle};
 use super::storage::{FaceKind, Mesh, OrientedFace, Side};
 use super::validity::MeshKind;
+use crate::geometry::face::volume_term;
 use crate::geometry::{centroid, vector_area};
 
 type V3 = Vector3<f64>;
@@ -114,6 +117,12 @@ pub enum T1Refusal {
     /// The cells that would gain contact already share a face.
     #[error("the cells at the two ends of the edge are already neighbours")]
     AlreadyNeighbours,
+    /// The new edge would leave a cell inside out (a non-positive volume or a folded face).
+    #[error("the new edge would leave a cell inside out")]
+    WouldInvert {
+        /// The first such cell.
+        cell: CellHandle,
+    },
     /// A new edge length that is not positive and finite.
     #[error("the new edge length {0} is not positive and finite")]
     BadLength(f64),
@@ -153,14 +162,75 @@ pub fn t1_transition(
         }
     }
     let plan = plan(mesh, p, q)?;
+    let edits = edits(mesh, &plan, lengths);
+    check_geometry(mesh, &plan, &edits)?;
+    // Debug builds check what the transition touched (cells A, B, C, D) in O(1) work.
     #[cfg(debug_assertions)]
-    let euler_before = super::validity::euler_characteristic(mesh);
-    let outcome = apply(mesh, &plan, lengths);
+    let euler_before = super::validity::region_euler_characteristic(mesh, &plan.cells);
+    let outcome = commit(mesh, &plan, edits);
     #[cfg(debug_assertions)]
-    if let Err(e) = super::validity::check_after_operation(mesh, euler_before) {
+    if let Err(e) = super::validity::check_region(mesh, &plan.cells, euler_before) {
         panic!("T1 left an invalid mesh: {e}");
     }
     Ok(outcome)
+}
+
+/// The transition as data: new loops of the faces it edits, the new lateral face's loop and the
+/// new positions of p, q, p', q'.
+struct Edits {
+    loops: Vec<(FaceHandle, Vec<VertexHandle>)>,
+    new_face: Vec<VertexHandle>,
+    positions: [(VertexHandle, V3); 4],
+}
+
+/// Refuses the transition if it would leave one of A, B, C, D inside out: a non-positive
+/// volume, or a face whose outward normal points back at the cell's vertex mean (the solvers'
+/// inverted-face test). Evaluated on the edits, before anything changes.
+fn check_geometry(mesh: &Mesh, plan: &Plan, edits: &Edits) -> Result<(), T1Refusal> {
+    let position = |v: VertexHandle| {
+        edits.positions.iter().find(|(u, _)| *u == v).map_or_else(
+            || mesh.vertex(v).expect("live vertex").position,
+            |(_, x)| *x,
+        )
+    };
+    let [_, _, c, d] = plan.cells;
+    for cell in plan.cells {
+        // Each face as the cell sees it after the transition.
+        let mut faces: Vec<Vec<V3>> = Vec::with_capacity(10);
+        for o in &mesh.cell(cell).expect("live cell").faces {
+            if o.face == plan.lateral {
+                continue;
+            }
+            let loop_ = edits.loops.iter().find(|(f, _)| *f == o.face).map_or_else(
+                || &mesh.face(o.face).expect("live face").vertices,
+                |(_, l)| l,
+            );
+            let mut points: Vec<V3> = loop_.iter().map(|&v| position(v)).collect();
+            if o.reversed {
+                points.reverse();
+            }
+            faces.push(points);
+        }
+        if cell == c || cell == d {
+            let mut points: Vec<V3> = edits.new_face.iter().map(|&v| position(v)).collect();
+            if cell == d {
+                points.reverse();
+            }
+            faces.push(points);
+        }
+        let count: usize = faces.iter().map(Vec::len).sum();
+        let mean = faces.iter().flatten().sum::<V3>() / count as f64;
+        let volume: f64 = faces.iter().map(|f| volume_term(f, &mean)).sum();
+        // The vertex mean counts shared vertices once; this mean counts them per face, which is
+        // as good a centre for a star-shaped cell and needs no de-duplication.
+        let folded = faces
+            .iter()
+            .any(|f| (centroid(f) - mean).dot(&vector_area(f)) <= 0.0);
+        if volume <= 0.0 || folded {
+            return Err(T1Refusal::WouldInvert { cell });
+        }
+    }
+    Ok(())
 }
 
 fn plan(mesh: &Mesh, p: VertexHandle, q: VertexHandle) -> Result<Plan, T1Refusal> {
@@ -247,34 +317,33 @@ fn plan(mesh: &Mesh, p: VertexHandle, q: VertexHandle) -> Result<Plan, T1Refusal
     })
 }
 
-fn apply(mesh: &mut Mesh, plan: &Plan, lengths: T1Lengths) -> T1Outcome {
-    let [a, b, c, d] = plan.cells;
+fn edits(mesh: &Mesh, plan: &Plan, lengths: T1Lengths) -> Edits {
     let [p_twin, q_twin] = plan.twin;
-    let twin = |mesh: &Mesh, v: VertexHandle| mesh.vertex(v).and_then(|x| x.twin).expect("paired");
+    let twin = |v: VertexHandle| mesh.vertex(v).and_then(|x| x.twin).expect("paired");
     let (p_b, q_a) = (plan.p_b, plan.q_a);
-    let (p_b_twin, q_a_twin) = (twin(mesh, p_b), twin(mesh, q_a));
-    // The new edge's geometry comes from the old configuration.
-    let apical_ends = new_ends(mesh, &plan.sheets[0], plan.p, plan.q, lengths.apical);
-    let basal_ends = new_ends(mesh, &plan.sheets[1], p_twin, q_twin, lengths.basal);
-
-    let lateral_on = |mesh: &Mesh, u, v| {
+    let [p_apical, q_apical] = new_ends(mesh, &plan.sheets[0], plan.p, plan.q, lengths.apical);
+    let [p_basal, q_basal] = new_ends(mesh, &plan.sheets[1], p_twin, q_twin, lengths.basal);
+    let lateral_on = |u, v| {
         mesh.edge_faces(u, v)
             .into_iter()
             .find(|&f| mesh.face(f).is_some_and(|f| f.kind == FaceKind::Lateral))
             .expect("every apical edge of a valid monolayer has a lateral face")
     };
-    let face_ad = lateral_on(mesh, plan.q, q_a);
-    let face_bc = lateral_on(mesh, plan.p, p_b);
-
+    let edited = |face: FaceHandle, edit: &dyn Fn(&mut Vec<VertexHandle>)| {
+        let mut loop_ = mesh.face(face).expect("live face").vertices.clone();
+        edit(&mut loop_);
+        (face, loop_)
+    };
+    let mut loops = Vec::with_capacity(10);
     for (sheet, (p, q), (p_b, q_a)) in [
         (0, (plan.p, plan.q), (p_b, q_a)),
-        (1, (p_twin, q_twin), (p_b_twin, q_a_twin)),
+        (1, (p_twin, q_twin), (twin(p_b), twin(q_a))),
     ] {
         let [face_a, face_b, face_c, face_d] = &plan.sheets[sheet];
-        edit_loop(mesh, face_a.face, |l| l.retain(|&v| v != q));
-        edit_loop(mesh, face_b.face, |l| l.retain(|&v| v != p));
-        edit_loop(mesh, face_c.face, |l| insert_between(l, p_b, p, q));
-        edit_loop(mesh, face_d.face, |l| insert_between(l, q_a, q, p));
+        loops.push(edited(face_a.face, &|l| l.retain(|&v| v != q)));
+        loops.push(edited(face_b.face, &|l| l.retain(|&v| v != p)));
+        loops.push(edited(face_c.face, &|l| insert_between(l, p_b, p, q)));
+        loops.push(edited(face_d.face, &|l| insert_between(l, q_a, q, p)));
     }
     let swap = |from: [VertexHandle; 2], to: [VertexHandle; 2]| {
         move |l: &mut Vec<VertexHandle>| {
@@ -287,17 +356,35 @@ fn apply(mesh: &mut Mesh, plan: &Plan, lengths: T1Lengths) -> T1Outcome {
             }
         }
     };
-    edit_loop(mesh, face_ad, swap([plan.q, q_twin], [plan.p, p_twin]));
-    edit_loop(mesh, face_bc, swap([plan.p, p_twin], [plan.q, q_twin]));
+    let (face_ad, face_bc) = (lateral_on(plan.q, q_a), lateral_on(plan.p, p_b));
+    loops.push(edited(face_ad, &swap([plan.q, q_twin], [plan.p, p_twin])));
+    loops.push(edited(face_bc, &swap([plan.p, p_twin], [plan.q, q_twin])));
+    Edits {
+        loops,
+        // C walks q → p on its apical loop, so q' p' p q is outward for C (as in the generators).
+        new_face: vec![q_twin, p_twin, plan.p, plan.q],
+        positions: [
+            (plan.p, p_apical),
+            (plan.q, q_apical),
+            (p_twin, p_basal),
+            (q_twin, q_basal),
+        ],
+    }
+}
 
+fn commit(mesh: &mut Mesh, plan: &Plan, edits: Edits) -> T1Outcome {
+    let [a, b, c, d] = plan.cells;
+    for (face, loop_) in edits.loops {
+        mesh.replace_face_vertices(face, loop_)
+            .expect("a planned edit keeps at least 3 distinct vertices");
+    }
     for cell in [a, b] {
         mesh.remove_cell_face(cell, plan.lateral)
             .expect("A and B bound the old lateral face");
     }
     mesh.remove_face(plan.lateral)
         .expect("no cell uses the old lateral face");
-    // C walks q → p on its apical loop, so q' p' p q is outward for C (as in the generators).
-    let new_face = mesh.add_face(FaceKind::Lateral, vec![q_twin, p_twin, plan.p, plan.q]);
+    let new_face = mesh.add_face(FaceKind::Lateral, edits.new_face);
     for (cell, reversed) in [(c, false), (d, true)] {
         mesh.add_cell_face(
             cell,
@@ -308,10 +395,7 @@ fn apply(mesh: &mut Mesh, plan: &Plan, lengths: T1Lengths) -> T1Outcome {
         )
         .expect("C and D do not have the new face yet");
     }
-    for (v, x) in [plan.p, plan.q, p_twin, q_twin]
-        .into_iter()
-        .zip(apical_ends.into_iter().chain(basal_ends))
-    {
+    for (v, x) in edits.positions {
         mesh.set_position(v, x);
     }
     T1Outcome {
@@ -414,11 +498,4 @@ fn insert_between(
         })
         .expect("the two vertices are consecutive in the loop");
     loop_.insert(i + 1, new);
-}
-
-fn edit_loop(mesh: &mut Mesh, face: FaceHandle, edit: impl FnOnce(&mut Vec<VertexHandle>)) {
-    let mut loop_ = mesh.face(face).expect("live face").vertices.clone();
-    edit(&mut loop_);
-    mesh.replace_face_vertices(face, loop_)
-        .expect("a planned edit keeps at least 3 distinct vertices");
 }

@@ -9,13 +9,16 @@
 //! generator's choice ([`MeshKind`], stored in the mesh), so a model that is not a monolayer (a
 //! triangulated elastic shell) is not held to monolayer rules.
 //!
-//! Topology operations call [`check_after_operation`] in debug builds: the full check, the
-//! adjacency against a rebuild, and the Euler characteristic of the surface unchanged.
+//! Topology operations call [`check_region`] in debug builds on the cells they touched: the
+//! rules on a copy of that region, the adjacency around it, and the Euler characteristic of the
+//! region's surface unchanged (the region's boundary is not changed by the operation, so the
+//! whole surface's χ is unchanged exactly when the region's is). [`check_after_operation`] is the
+//! same check on the whole mesh, O(mesh) instead of O(region).
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::adjacency::Adjacency;
+use super::handles::CellHandle;
 use super::index::MeshIndex;
 use super::storage::Mesh;
 
@@ -167,9 +170,40 @@ pub fn check_after_operation(mesh: &Mesh, euler_before: i64) -> Result<(), Valid
     let positions = index.gather_positions(mesh);
     let rules = index.kind.rules();
     rules.check(&index, &positions)?;
-    if !mesh.adjacency().same_sets(&Adjacency::rebuilt(mesh)) {
+    if !mesh.adjacency().matches(mesh) {
         return Err(ValidityError::StaleAdjacency);
     }
+    let after = rules.euler_characteristic(&index);
+    if after != euler_before {
+        return Err(ValidityError::EulerChanged {
+            before: euler_before,
+            after,
+        });
+    }
+    Ok(())
+}
+
+/// The Euler characteristic of the preserved surface of a region of cells (see [`Mesh::region`]).
+pub fn region_euler_characteristic(mesh: &Mesh, cells: &[CellHandle]) -> i64 {
+    euler_characteristic(&mesh.region(cells))
+}
+
+/// The check after a topology operation that changed only `cells`: the rules of the mesh's kind
+/// on a copy of the region, the adjacency around the region, and the region's Euler
+/// characteristic still `euler_before` ([`region_euler_characteristic`] before the operation).
+pub fn check_region(
+    mesh: &Mesh,
+    cells: &[CellHandle],
+    euler_before: i64,
+) -> Result<(), ValidityError> {
+    if !mesh.adjacency().matches_around(mesh, cells) {
+        return Err(ValidityError::StaleAdjacency);
+    }
+    let region = mesh.region(cells);
+    let index = MeshIndex::build(&region);
+    let positions = index.gather_positions(&region);
+    let rules = index.kind.rules();
+    rules.check(&index, &positions)?;
     let after = rules.euler_characteristic(&index);
     if after != euler_before {
         return Err(ValidityError::EulerChanged {

@@ -10,3 +10,5 @@ pub mod plate_buckling;
 pub mod plate_strain;
 /// Shape observables of closed shells: asphericity, mean radius, FvK number.
 pub mod shell_observables;
+/// Which short edges a `t1_transitions` pass swaps, in a deterministic order.
+pub mod t1_selection;

@@ -1,8 +1,6 @@
 //! Rules every mesh of closed cells obeys, whatever the model: cells closed and outward, faces of
 //! at least 3 distinct vertices shared by one or two cells, no dangling vertex.
 
-use std::collections::HashMap;
-
 use nalgebra::Vector3;
 
 use super::{euler_of_faces, TopologyRules, ValidityError};
@@ -60,30 +58,34 @@ pub fn check_sharing(index: &MeshIndex) -> Result<(), ValidityError> {
 
 /// Every directed edge of a cell's (oriented) faces is matched exactly once by its reverse.
 pub fn check_cells_closed(index: &MeshIndex) -> Result<(), ValidityError> {
-    let mut edges: HashMap<(u32, u32), i32> = HashMap::new();
+    let mut edges: Vec<(u32, u32)> = Vec::new();
     for c in 0..index.cell_count() {
         edges.clear();
         for (f, reversed) in index.cell_faces(c) {
             let vertices = index.face_vertices(f);
             let n = vertices.len();
-            for i in 0..n {
-                let (mut a, mut b) = (vertices[i], vertices[(i + 1) % n]);
+            edges.extend((0..n).map(|i| {
+                let (a, b) = (vertices[i], vertices[(i + 1) % n]);
                 if reversed {
-                    std::mem::swap(&mut a, &mut b);
+                    (b, a)
+                } else {
+                    (a, b)
                 }
-                *edges.entry((a, b)).or_default() += 1;
-            }
+            }));
         }
-        let mut sorted: Vec<_> = edges.iter().collect();
-        sorted.sort();
-        for (&(a, b), &count) in sorted {
-            let back = edges.get(&(b, a)).copied().unwrap_or(0);
-            if count != 1 || back != 1 {
+        edges.sort_unstable();
+        let count = |edge: (u32, u32)| {
+            let start = edges.partition_point(|&e| e < edge);
+            edges[start..].iter().take_while(|&&e| e == edge).count() as i32
+        };
+        for (i, &(a, b)) in edges.iter().enumerate() {
+            let repeated = i + 1 < edges.len() && edges[i + 1] == (a, b);
+            if repeated || count((b, a)) != 1 {
                 return Err(ValidityError::NotClosed {
                     cell: c,
                     from: a,
                     to: b,
-                    count,
+                    count: count((a, b)),
                 });
             }
         }
