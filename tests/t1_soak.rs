@@ -152,7 +152,6 @@ fn balanced_edges(mesh: &Mesh) -> Vec<(VertexHandle, VertexHandle)> {
 }
 
 fn on_threads(threads: usize, population: &Population, seed: u64) -> Soak {
-    faer::set_global_parallelism(faer::Par::Seq); // as `Simulation::run` does
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

@@ -7,6 +7,8 @@
 //!
 //! Core knows no physics of a particular model; the 3D vertex model lives in `epivm-plugins`.
 
+/// End-of-run analyses of the final state (e.g. stability).
+pub mod analysis;
 /// Boundary conditions as constraints or loads.
 pub mod boundary;
 /// Exact constraints given as sparse residual rows.
@@ -23,6 +25,10 @@ pub mod geometry;
 pub mod hessian;
 /// Lowest eigenpairs by Lanczos iteration with full reorthogonalisation.
 pub mod lanczos;
+/// The run lifecycle: population changes between steps, re-indexing, re-set-up, solver reset.
+pub mod lifecycle;
+/// Stable cell ids, parents and generations.
+pub mod lineage;
 /// The monolayer mesh.
 pub mod mesh;
 /// Simulation modifiers (hooks).
@@ -60,18 +66,22 @@ pub use inventory;
 
 /// The names a plugin author needs.
 pub mod prelude {
+    pub use crate::analysis::{Analysis, AnalysisContext, AnalysisReport};
     pub use crate::boundary::BoundaryCondition;
     pub use crate::constraint::{Constraint, ConstraintRows};
     pub use crate::error::{ConfigError, Diagnosis, EpivmError};
     pub use crate::force::{Configuration, Force};
     pub use crate::generator::Generator;
+    pub use crate::lineage::{CellRecord, Lineage};
     pub use crate::mesh::{
         CellHandle, FaceHandle, FaceKind, Mesh, MeshIndex, NeighbourGraph, OrientedFace, Side,
-        VertexHandle,
+        VertexHandle, NO_CELL, NO_TWIN,
     };
-    pub use crate::modifier::{CellData, CellValues, Modifier, StepContext};
+    pub use crate::modifier::{
+        CellData, CellValues, Changes, Modifier, PopulationContext, StepContext,
+    };
     pub use crate::params::{ParamSpec, Params};
-    pub use crate::population::{CellPopulation, CellProperties, Population};
+    pub use crate::population::{CellProperties, Population};
     pub use crate::registry::Plugin;
     pub use crate::solver::{Solver, SolverState, StepReport};
     pub use crate::summary::Summary;

@@ -18,49 +18,11 @@ use rayon::prelude::*;
 
 type V3 = Vector3<f64>;
 
-/// Per-item contributions: a scalar and gradient entries (vertex, value).
-pub struct Contribution {
-    pub value: f64,
-    pub gradient: Vec<(u32, Vector3<f64>)>,
-}
-
 /// Below this many items, parallel overhead exceeds the work.
 const PARALLEL_THRESHOLD: usize = 256;
 
 /// Items (or vertices) per parallel task: fixed, so the partition never depends on the threads.
 pub const CHUNK: usize = 256;
-
-/// Evaluates `f` for every item (in parallel), then sums the values and scatters the gradients
-/// into `gradient` in item order. Returns the summed value. (Allocates per item: prefer
-/// [`Scatter`] on a fixed topology.)
-pub fn accumulate(
-    items: usize,
-    gradient: &mut [Vector3<f64>],
-    f: impl Fn(usize) -> Contribution + Sync + Send,
-) -> f64 {
-    let contributions: Vec<Contribution> = map_ordered(items, f);
-    let mut total = 0.0;
-    for c in &contributions {
-        total += c.value;
-        for (v, g) in &c.gradient {
-            gradient[*v as usize] += g;
-        }
-    }
-    total
-}
-
-/// Maps items in parallel, preserving order.
-pub fn map_ordered<T: Send>(items: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
-    if items >= PARALLEL_THRESHOLD {
-        (0..items)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map(f)
-            .collect()
-    } else {
-        (0..items).map(f).collect()
-    }
-}
 
 /// The values and gradient entries of one chunk of consecutive items.
 pub struct Chunk {
@@ -169,16 +131,23 @@ pub fn fill_in_place<T: Send>(
 
 /// The fixed layout of items' gradient entries: item i owns entries `offsets[i]..offsets[i+1]`;
 /// each vertex lists its entries, as (chunk, index in the chunk), in increasing order.
+///
+/// A layout belongs to one topology: it is keyed on the topology version of the index it was
+/// built from (see [`crate::mesh::Mesh::topology_version`]), not on counts, since a topology
+/// change such as a T1 keeps the numbers of faces and vertices and rewires them.
 #[derive(Clone, Debug, Default)]
 pub struct Scatter {
+    topology_version: u64,
     offsets: Vec<usize>,
     vertex_offsets: Vec<usize>,
     vertex_entries: Vec<(u32, u32)>,
 }
 
 impl Scatter {
-    /// The layout for items whose entries go to the vertices `item_vertices(i)`, i < `items`.
+    /// The layout for items whose entries go to the vertices `item_vertices(i)`, i < `items`,
+    /// on the topology of version `topology_version`.
     pub fn new<'a>(
+        topology_version: u64,
         vertex_count: usize,
         items: usize,
         item_vertices: impl Fn(usize) -> &'a [u32],
@@ -205,15 +174,19 @@ impl Scatter {
             }
         }
         Self {
+            topology_version,
             offsets,
             vertex_offsets,
             vertex_entries,
         }
     }
 
-    /// Whether this layout was built for `items` items over `vertices` vertices.
-    pub fn fits(&self, items: usize, vertices: usize) -> bool {
-        self.offsets.len() == items + 1 && self.vertex_offsets.len() == vertices + 1
+    /// Whether this layout was built for the topology of version `topology_version` with
+    /// `items` items over `vertices` vertices.
+    pub fn fits(&self, topology_version: u64, items: usize, vertices: usize) -> bool {
+        self.topology_version == topology_version
+            && self.offsets.len() == items + 1
+            && self.vertex_offsets.len() == vertices + 1
     }
 
     /// Evaluates `f(item, scratch, out)` for every item (see [`fill_chunks`]), adds every entry
@@ -265,8 +238,12 @@ mod tests {
     #[test]
     fn scatter_adds_in_item_order_bitwise_like_the_serial_loop_for_any_thread_count() {
         let (items, vertices) = layout();
-        let scatter = Scatter::new(vertices, items.len(), |i| &items[i]);
-        assert!(scatter.fits(items.len(), vertices));
+        let scatter = Scatter::new(7, vertices, items.len(), |i| &items[i]);
+        assert!(scatter.fits(7, items.len(), vertices));
+        assert!(
+            !scatter.fits(8, items.len(), vertices),
+            "another topology, same counts"
+        );
         let mut serial = vec![V3::new(0.5, 0.0, 1.0); vertices];
         let mut total = 0.0;
         for (i, item) in items.iter().enumerate() {
@@ -297,11 +274,10 @@ mod tests {
     }
 
     #[test]
-    fn ordered_sums_and_maps_keep_item_order() {
+    fn ordered_sums_and_chunks_keep_item_order() {
         let f = |i: usize| ((i * 37) % 101) as f64 * 1e-3 + 1.0 / (i + 1) as f64;
         let serial: f64 = (0..1000).map(f).sum();
         assert_eq!(sum_ordered(1000, |i, _| f(i)).to_bits(), serial.to_bits());
-        assert_eq!(map_ordered(1000, |i| i * 2)[999], 1998);
         let offsets: Vec<usize> = (0..=600).map(|i| i * 2).collect();
         let chunks = fill_chunks(&offsets, |i, _, out| {
             out[1] = V3::repeat(i as f64);

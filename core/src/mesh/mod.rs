@@ -22,7 +22,7 @@ pub mod validity;
 
 pub use adjacency::Adjacency;
 pub use handles::{CellHandle, FaceHandle, VertexHandle};
-pub use index::MeshIndex;
+pub use index::{MeshIndex, NO_CELL, NO_TWIN};
 pub use mutate::MeshEditError;
 pub use neighbours::{cell_sides, defect_cells, NeighbourGraph};
 pub use storage::{Cell, Face, FaceKind, Mesh, OrientedFace, Side, Vertex};

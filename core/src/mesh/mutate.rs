@@ -74,7 +74,7 @@ impl Mesh {
             }
         }
         self.adjacency.remove_vertex(v);
-        self.topology_version += 1;
+        self.touch_topology();
         Ok(vertex)
     }
 
@@ -86,7 +86,7 @@ impl Mesh {
         }
         let face = self.faces.remove(f).expect("checked above");
         self.adjacency.remove_face(f, &face.vertices);
-        self.topology_version += 1;
+        self.touch_topology();
         Ok(face)
     }
 
@@ -105,7 +105,7 @@ impl Mesh {
         for &v in &self.faces[f].vertices {
             self.adjacency.add_vertex_face(v, f, &self.vertices);
         }
-        self.topology_version += 1;
+        self.touch_topology();
         Ok(old)
     }
 
@@ -127,7 +127,7 @@ impl Mesh {
         }
         cell.faces.push(oriented);
         self.adjacency.add_face_cell(oriented.face, c);
-        self.topology_version += 1;
+        self.touch_topology();
         Ok(())
     }
 
@@ -150,7 +150,7 @@ impl Mesh {
                 })?;
         let oriented = cell.faces.remove(position);
         self.adjacency.remove_face_cell(f, c);
-        self.topology_version += 1;
+        self.touch_topology();
         Ok(oriented)
     }
 
@@ -215,7 +215,7 @@ impl Mesh {
             self.faces[f].vertices.retain(|&x| x != w);
             self.adjacency.remove_vertex_face(w, f);
         }
-        self.topology_version += 1;
+        self.touch_topology();
         self.remove_vertex(w)
     }
 

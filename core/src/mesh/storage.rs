@@ -17,6 +17,8 @@
 //! every mutator (see [`Adjacency`]); nothing outside this module can edit a face or a cell
 //! except through `Mesh`'s methods, so the adjacency cannot go stale.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use slotmap::SlotMap;
@@ -79,6 +81,12 @@ pub struct Cell {
     pub faces: Vec<OrientedFace>,
 }
 
+/// A fresh, process-wide unique topology version (0 is the empty mesh's).
+fn next_topology_version() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
 /// The monolayer mesh ("Set + Handle" storage).
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
@@ -114,9 +122,20 @@ impl Mesh {
         &self.adjacency
     }
 
-    /// Incremented on every topological change; caches compare it to know when to rebuild.
+    /// Changed on every topological change; caches compare it to know when to rebuild.
+    ///
+    /// Each change draws a fresh value from one process-wide counter, so two meshes (or two
+    /// clones of one mesh changed differently) never share a version unless they have the same
+    /// topology, and a cache keyed on it cannot be fooled by equal counts. The values depend on
+    /// what else the process built and must never enter a result.
     pub fn topology_version(&self) -> u64 {
         self.topology_version
+    }
+
+    /// Marks a topological change: every mutator that changes vertices, faces, cells or how they
+    /// connect calls it.
+    pub fn touch_topology(&mut self) {
+        self.topology_version = next_topology_version();
     }
 
     /// Adds an apical vertex and its basal twin, joined by a lateral edge.
@@ -138,13 +157,13 @@ impl Mesh {
         self.vertices[a].twin = Some(b);
         self.adjacency.add_vertex(a);
         self.adjacency.add_vertex(b);
-        self.topology_version += 1;
+        self.touch_topology();
         (a, b)
     }
 
     /// Adds a vertex with no twin (closed surfaces that are not monolayers, e.g. elastic shells).
     pub fn add_vertex(&mut self, position: Vector3<f64>, side: Side) -> VertexHandle {
-        self.topology_version += 1;
+        self.touch_topology();
         let v = self.vertices.insert(Vertex {
             position,
             side,
@@ -156,7 +175,7 @@ impl Mesh {
 
     /// Adds a face with the given vertex loop (its order defines the normal).
     pub fn add_face(&mut self, kind: FaceKind, vertices: Vec<VertexHandle>) -> FaceHandle {
-        self.topology_version += 1;
+        self.touch_topology();
         let face = self.faces.insert(Face { kind, vertices });
         self.adjacency
             .add_face(face, &self.faces[face].vertices, &self.vertices);
@@ -165,7 +184,7 @@ impl Mesh {
 
     /// Adds a cell bounded by the given oriented faces.
     pub fn add_cell(&mut self, faces: Vec<OrientedFace>) -> CellHandle {
-        self.topology_version += 1;
+        self.touch_topology();
         let cell = self.cells.insert(Cell { faces });
         for oriented in &self.cells[cell].faces {
             self.adjacency.add_face_cell(oriented.face, cell);
@@ -176,7 +195,7 @@ impl Mesh {
     /// Removes a cell (its faces stay: neighbours may share them; remove them with
     /// [`Mesh::remove_face`] once no cell uses them).
     pub fn remove_cell(&mut self, cell: CellHandle) -> Option<Cell> {
-        self.topology_version += 1;
+        self.touch_topology();
         let removed = self.cells.remove(cell)?;
         for oriented in &removed.faces {
             self.adjacency.remove_face_cell(oriented.face, cell);
