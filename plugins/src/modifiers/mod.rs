@@ -14,3 +14,5 @@ pub mod plate_strain;
 pub mod shell_observables;
 /// Which short edges a `t1_transitions` pass swaps, in a deterministic order.
 pub mod t1_selection;
+/// `t1_transitions`: T1 transitions of short edges between steps.
+pub mod t1_transitions;

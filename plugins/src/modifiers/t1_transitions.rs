@@ -1,0 +1,315 @@
+//! `t1_transitions`: between solver steps, every apical edge whose length (apical, basal, both or
+//! their mean) is below `threshold` is swapped with its basal twin by a T1 transition
+//! (`epivm_core::mesh::t1`), the new edge placed at `new_length` (by default Chaste's
+//! rearrangement ratio 1.5 × the threshold).
+//!
+//! A pass takes the short edges shortest first, ties by vertex handle (never hash order, so runs
+//! are bitwise independent of the thread count), and skips an edge whose cells an earlier T1 of
+//! the pass changed: it is measured again after the next step. Each T1 is an event `t1`; a short
+//! edge the transition refuses (on the free boundary, at a rosette, on a triangle, or one that
+//! would fold a face) is an event `t1_refused` the first step it is refused, not again while it
+//! stays refused. The summary's observables count both and the refusals by reason.
+//!
+//! The new edge must be longer than the threshold, or it would be swapped back at once.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use epivm_core::mesh::{t1_transition, T1Lengths, T1Refusal};
+use epivm_core::prelude::*;
+use serde::Deserialize;
+
+use super::t1_selection::{short_edges, LengthMeasure};
+
+/// The parameters of `t1_transitions`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct T1Params {
+    /// An edge is swapped when its measured length falls below this (Chaste's default: 0.01).
+    threshold: f64,
+    /// Length of the new edge on both sheets; 0 means `rearrangement_ratio` × `threshold`.
+    new_length: f64,
+    /// New edge length over the threshold when `new_length` is 0 (Chaste's default: 1.5).
+    rearrangement_ratio: f64,
+    /// Which length is compared with the threshold: "apical", "basal", "both" (each below) or
+    /// "mean".
+    length: String,
+}
+
+impl Default for T1Params {
+    fn default() -> Self {
+        Self {
+            threshold: 0.01,
+            new_length: 0.0,
+            rearrangement_ratio: 1.5,
+            length: "both".to_owned(),
+        }
+    }
+}
+
+/// Swaps short edges by T1 transitions between steps.
+#[derive(Debug, Clone)]
+pub struct T1Transitions {
+    threshold: f64,
+    new_length: f64,
+    measure: LengthMeasure,
+    /// Short edges refused in the last pass (reported once, not every step).
+    refused_last: BTreeSet<(VertexHandle, VertexHandle)>,
+    performed: usize,
+    refusals: BTreeMap<&'static str, usize>,
+}
+
+impl T1Transitions {
+    /// Swaps edges whose `measure` is below `threshold`, the new edge `new_length` long.
+    pub fn new(threshold: f64, new_length: f64, measure: LengthMeasure) -> Self {
+        Self {
+            threshold,
+            new_length,
+            measure,
+            refused_last: BTreeSet::new(),
+            performed: 0,
+            refusals: BTreeMap::new(),
+        }
+    }
+
+    /// T1s performed so far.
+    pub fn performed(&self) -> usize {
+        self.performed
+    }
+}
+
+/// A short name of a refusal, for the summary.
+fn reason(refusal: &T1Refusal) -> &'static str {
+    match refusal {
+        T1Refusal::NotMonolayer => "not_monolayer",
+        T1Refusal::NotAnApicalEdge => "not_an_apical_edge",
+        T1Refusal::BoundaryEdge => "boundary_edge",
+        T1Refusal::BoundaryVertex { .. } => "boundary_vertex",
+        T1Refusal::NotTrivalent { .. } => "rosette",
+        T1Refusal::TooFewSides { .. } => "triangle",
+        T1Refusal::SameCell => "same_cell",
+        T1Refusal::AlreadyNeighbours => "already_neighbours",
+        T1Refusal::WouldInvert { .. } => "would_invert",
+        T1Refusal::BadLength(_) => "bad_length",
+        T1Refusal::Malformed(_) => "malformed",
+    }
+}
+
+impl Modifier for T1Transitions {
+    fn name(&self) -> &str {
+        "t1_transitions"
+    }
+
+    fn update_population(&mut self, context: &mut PopulationContext) -> Result<Changes, Diagnosis> {
+        let short = short_edges(
+            context.index(),
+            context.positions(),
+            self.threshold,
+            self.measure,
+        );
+        let mut changes = Changes::none();
+        if short.is_empty() {
+            self.refused_last.clear();
+            return Ok(changes);
+        }
+        let lengths = T1Lengths::both(self.new_length);
+        let mesh = &mut context.population_mut().mesh;
+        let mut touched: Vec<CellHandle> = Vec::new();
+        let mut refused_now = BTreeSet::new();
+        for edge in short {
+            let ends = [edge.p, edge.q];
+            if ends
+                .iter()
+                .any(|&v| mesh.vertex_cells(v).iter().any(|c| touched.contains(c)))
+            {
+                continue; // measured again after the next step
+            }
+            match t1_transition(mesh, edge.p, edge.q, lengths) {
+                Ok(outcome) => {
+                    touched.extend(outcome.lost.into_iter().chain(outcome.gained));
+                    self.performed += 1;
+                    changes.topology = true;
+                    changes.positions = true;
+                    changes.record("t1");
+                }
+                Err(refusal) => {
+                    refused_now.insert((edge.p, edge.q));
+                    if !self.refused_last.contains(&(edge.p, edge.q)) {
+                        *self.refusals.entry(reason(&refusal)).or_default() += 1;
+                        changes.record("t1_refused");
+                    }
+                }
+            }
+        }
+        self.refused_last = refused_now;
+        Ok(changes)
+    }
+
+    fn at_end(&mut self, _context: &StepContext, summary: &mut Summary) {
+        let observables = &mut summary.observables;
+        observables.insert("t1_performed".into(), self.performed.into());
+        for (reason, count) in &self.refusals {
+            observables.insert(format!("t1_refused_{reason}"), (*count).into());
+        }
+    }
+}
+
+fn build(params: &Params) -> Result<Box<dyn Modifier>, ConfigError> {
+    let p: T1Params = params.parse()?;
+    params.require_positive("threshold", p.threshold)?;
+    params.require_non_negative("new_length", p.new_length)?;
+    params.require_positive("rearrangement_ratio", p.rearrangement_ratio)?;
+    let measure = match p.length.as_str() {
+        "apical" => LengthMeasure::Apical,
+        "basal" => LengthMeasure::Basal,
+        "both" => LengthMeasure::Both,
+        "mean" => LengthMeasure::Mean,
+        other => {
+            return Err(params.error(
+                "length",
+                format!("`{other}`: must be \"apical\", \"basal\", \"both\" or \"mean\""),
+            ))
+        }
+    };
+    let (new_length, field) = if p.new_length > 0.0 {
+        (p.new_length, "new_length")
+    } else {
+        (p.rearrangement_ratio * p.threshold, "rearrangement_ratio")
+    };
+    if new_length <= p.threshold {
+        return Err(params.error(
+            field,
+            format!(
+                "the new edge ({new_length}) must be longer than the threshold ({}), or it is swapped straight back",
+                p.threshold
+            ),
+        ));
+    }
+    Ok(Box::new(T1Transitions::new(
+        p.threshold,
+        new_length,
+        measure,
+    )))
+}
+
+inventory::submit! {
+    Plugin::<dyn Modifier> {
+        name: "t1_transitions",
+        description: "T1 transitions (neighbour exchange, both sheets at once) of edges shorter than a threshold, between steps; events t1 and t1_refused",
+        params: &[
+            ParamSpec { name: "threshold", kind: "f64", default: Some("0.01"), description: "an edge is swapped when its measured length falls below this (Chaste's default)" },
+            ParamSpec { name: "new_length", kind: "f64", default: Some("0"), description: "length of the new edge on both sheets; 0: rearrangement_ratio x threshold" },
+            ParamSpec { name: "rearrangement_ratio", kind: "f64", default: Some("1.5"), description: "new edge length over the threshold when new_length is 0 (Chaste's default)" },
+            ParamSpec { name: "length", kind: "\"apical\" | \"basal\" | \"both\" | \"mean\"", default: Some("\"both\""), description: "which length is compared: the apical edge, the basal edge, both (each below) or their mean" },
+        ],
+        build,
+    }
+}
+
+use epivm_core::inventory;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generators::hex_plate::HexPlate;
+
+    /// Moves both ends of apical edge p–q and of its twin to `length` apart about their midpoints.
+    fn shorten(x: &mut [Vector3<f64>], index: &MeshIndex, p: usize, q: usize, length: f64) {
+        for (a, b) in [
+            (p, q),
+            (index.vertex_twin[p] as usize, index.vertex_twin[q] as usize),
+        ] {
+            let (mid, half) = (
+                0.5 * (x[a] + x[b]),
+                0.5 * length * (x[b] - x[a]).normalize(),
+            );
+            x[a] = mid - half;
+            x[b] = mid + half;
+        }
+    }
+
+    /// A short interior edge is swapped (one `t1` event, topology and positions changed); a short
+    /// boundary edge is refused, reported once and not again while it stays refused; nothing
+    /// short changes nothing.
+    #[test]
+    fn short_edges_are_swapped_and_refusals_reported_once() {
+        let mut population = HexPlate::new(4, 4, 1.0).generate(0).unwrap();
+        let index = MeshIndex::build(&population.mesh);
+        let mut x = index.gather_positions(&population.mesh);
+        let mut t1 = T1Transitions::new(0.05, 0.075, LengthMeasure::Both);
+        let run = |t1: &mut T1Transitions, population: &mut Population, x: &[Vector3<f64>]| {
+            let mut context = PopulationContext::new(1, 0.0, population, &index, x, false);
+            t1.update_population(&mut context).unwrap()
+        };
+        assert_eq!(run(&mut t1, &mut population, &x), Changes::none());
+
+        let mesh = &population.mesh;
+        let edge = |interior: bool| {
+            (0..index.face_count())
+                .filter(|&f| index.face_kind[f] == FaceKind::Lateral)
+                .filter(|&f| (index.face_cell_count(f) == 2) == interior)
+                .find_map(|f| {
+                    let ends: Vec<usize> = index
+                        .face_vertices(f)
+                        .iter()
+                        .map(|&v| v as usize)
+                        .filter(|&v| index.vertex_side[v] == Side::Apical)
+                        .collect();
+                    let trivalent = ends
+                        .iter()
+                        .all(|&v| mesh.vertex_cells(index.vertex_handles[v]).len() == 3);
+                    (trivalent || !interior).then(|| (ends[0], ends[1]))
+                })
+                .unwrap()
+        };
+        let (inner, boundary) = (edge(true), edge(false));
+        shorten(&mut x, &index, inner.0, inner.1, 0.01);
+        shorten(&mut x, &index, boundary.0, boundary.1, 0.01);
+        let changes = run(&mut t1, &mut population, &x);
+        assert!(changes.topology && changes.positions);
+        let mut events = changes.events.clone();
+        events.sort();
+        assert_eq!(events, ["t1", "t1_refused"]);
+        assert_eq!(t1.performed(), 1);
+        let swapped = MeshIndex::build(&population.mesh);
+        let (p, q) = (index.vertex_handles[inner.0], index.vertex_handles[inner.1]);
+        let new = (population.mesh.vertex(p).unwrap().position
+            - population.mesh.vertex(q).unwrap().position)
+            .norm();
+        assert!((new - 0.075).abs() < 1e-12, "new edge length {new}");
+        assert_ne!(swapped.topology_version, index.topology_version);
+
+        // The boundary edge is still short and refused: no new event.
+        let mut again = population.clone();
+        let y = swapped.gather_positions(&again.mesh);
+        let mut context = PopulationContext::new(2, 0.0, &mut again, &swapped, &y, true);
+        let changes = t1.update_population(&mut context).unwrap();
+        assert!(changes.events.is_empty() && !changes.topology);
+        let mut summary = Summary::default();
+        let context = StepContext {
+            step: 2,
+            time: 0.0,
+            population: &again,
+            index: &swapped,
+            positions: &y,
+        };
+        t1.at_end(&context, &mut summary);
+        assert_eq!(summary.observables["t1_performed"], 1);
+        assert_eq!(summary.observables["t1_refused_boundary_edge"], 1);
+    }
+
+    #[test]
+    fn a_new_edge_not_longer_than_the_threshold_is_refused_naming_the_field() {
+        let params = |text: &str| Params::new(ron::from_str(text).unwrap(), "modifiers[0].params");
+        let error = build(&params("(threshold: 0.1, rearrangement_ratio: 0.9)"))
+            .err()
+            .unwrap();
+        assert!(error.to_string().contains("rearrangement_ratio"), "{error}");
+        let error = build(&params("(threshold: 0.1, new_length: 0.05)"))
+            .err()
+            .unwrap();
+        assert!(error.to_string().contains("new_length"), "{error}");
+        let error = build(&params("(length: \"sideways\")")).err().unwrap();
+        assert!(error.to_string().contains("length"), "{error}");
+        assert!(build(&params("(threshold: 0.1)")).is_ok());
+    }
+}
