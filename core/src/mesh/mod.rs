@@ -7,6 +7,8 @@ pub mod adjacency;
 pub mod handles;
 /// Dense, index-based snapshot of the topology used by the numeric kernels.
 pub mod index;
+/// Small operations on cyclic vertex loops.
+pub mod loops;
 /// Mesh mutators: remove, edit loops and face sets, split and merge edges.
 pub mod mutate;
 /// The cell-neighbour graph (petgraph), rings and topological defects.

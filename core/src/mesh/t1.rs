@@ -38,6 +38,7 @@
 use nalgebra::Vector3;
 
 use super::handles::{CellHandle, FaceHandle, VertexHandle};
+use super::loops::{after, follows, insert_between};
 use super::storage::{FaceKind, Mesh, OrientedFace, Side};
 use super::validity::MeshKind;
 use crate::geometry::face::volume_term;
@@ -467,35 +468,4 @@ fn share_a_face(mesh: &Mesh, c: CellHandle, d: CellHandle) -> bool {
         .faces
         .iter()
         .any(|o| mesh.face_cells(o.face).contains(&d))
-}
-
-/// Whether `v` comes right after `u` in the cyclic loop.
-fn follows(loop_: &[VertexHandle], u: VertexHandle, v: VertexHandle) -> bool {
-    loop_
-        .iter()
-        .position(|&x| x == u)
-        .is_some_and(|i| loop_[(i + 1) % loop_.len()] == v)
-}
-
-/// The vertex right after `u` in the cyclic loop (`u` must be in it).
-fn after(loop_: &[VertexHandle], u: VertexHandle) -> VertexHandle {
-    let i = loop_.iter().position(|&x| x == u).expect("vertex in loop");
-    loop_[(i + 1) % loop_.len()]
-}
-
-/// Inserts `new` between the consecutive vertices `u` and `v` (in either order).
-fn insert_between(
-    loop_: &mut Vec<VertexHandle>,
-    u: VertexHandle,
-    v: VertexHandle,
-    new: VertexHandle,
-) {
-    let n = loop_.len();
-    let i = (0..n)
-        .find(|&i| {
-            let (x, y) = (loop_[i], loop_[(i + 1) % n]);
-            (x == u && y == v) || (x == v && y == u)
-        })
-        .expect("the two vertices are consecutive in the loop");
-    loop_.insert(i + 1, new);
 }
