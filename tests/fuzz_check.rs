@@ -231,5 +231,8 @@ fn check_never_panics_or_hangs_on_generated_and_mutated_scenes() {
         panic!("{e}");
     }
     // The grammar must reach the build, and now and then get through it, to test anything.
-    assert!(unbuilt + built > cases as usize / 10, "{unbuilt} + {built} of {cases}");
+    assert!(
+        unbuilt + built > cases as usize / 10,
+        "{unbuilt} + {built} of {cases}"
+    );
 }

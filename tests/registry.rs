@@ -43,6 +43,7 @@ fn epivm_plugins_lists_exactly_the_registered_set() {
         ("modifier", "plate_strain"),
         ("modifier", "self_contact"),
         ("modifier", "shell_observables"),
+        ("modifier", "t1_transitions"),
         ("modifier", "triangulated_shell_observables"),
         ("solver", "adaptive_euler"),
         ("solver", "fire"),

@@ -9,6 +9,7 @@ use slotmap::SecondaryMap;
 
 use super::handles::{CellHandle, FaceHandle, VertexHandle};
 use super::storage::{FaceKind, Mesh, Side};
+use super::validity::MeshKind;
 
 /// Marker for "no cell" in [`MeshIndex::face_cells`].
 pub const NO_CELL: u32 = u32::MAX;
@@ -20,6 +21,8 @@ pub const NO_TWIN: u32 = u32::MAX;
 pub struct MeshIndex {
     /// The mesh's `topology_version` this index was built from.
     pub topology_version: u64,
+    /// The rules the mesh obeys (copied from [`Mesh::kind`]).
+    pub kind: MeshKind,
     /// Handle of each dense vertex.
     pub vertex_handles: Vec<VertexHandle>,
     /// Sheet (apical or basal) of each vertex.
@@ -50,6 +53,7 @@ impl MeshIndex {
     pub fn build(mesh: &Mesh) -> Self {
         let mut index = MeshIndex {
             topology_version: mesh.topology_version(),
+            kind: mesh.kind(),
             ..Default::default()
         };
         for (handle, vertex) in mesh.vertices() {

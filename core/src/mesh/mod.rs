@@ -1,22 +1,35 @@
-//! The monolayer vertex mesh: storage with stable handles, a dense index for kernels, and validity checks.
+//! The monolayer vertex mesh: storage with stable handles, incremental adjacency, mutators, a
+//! dense index for kernels, validity checks and the T1 transition.
 
+/// Incremental face → cells and vertex → faces adjacency.
+pub mod adjacency;
 /// Generational handles for vertices, faces and cells.
 pub mod handles;
 /// Dense, index-based snapshot of the topology used by the numeric kernels.
 pub mod index;
+/// Small operations on cyclic vertex loops.
+pub mod loops;
+/// Mesh mutators: remove, edit loops and face sets, split and merge edges.
+pub mod mutate;
 /// The cell-neighbour graph (petgraph), rings and topological defects.
 pub mod neighbours;
+/// A region of cells copied into a mesh of its own (local validity checks).
+pub mod region;
 /// Slot-map storage of vertices, faces and cells ("Set + Handle").
-// The mutable-mesh branch rewrites and documents storage and validity: allowed here until the
-// merge (then remove these two `allow`s).
-#[allow(missing_docs)]
 pub mod storage;
-/// Structural validity checks (closed, outward, quads, pairing, no dangling vertex).
-#[allow(missing_docs)]
+/// The T1 transition (neighbour exchange) of a monolayer, in both sheets at once.
+pub mod t1;
+/// Structural validity checks: generic rules and the rules of a mesh kind.
 pub mod validity;
 
+pub use adjacency::Adjacency;
 pub use handles::{CellHandle, FaceHandle, VertexHandle};
 pub use index::{MeshIndex, NO_CELL, NO_TWIN};
+pub use mutate::MeshEditError;
 pub use neighbours::{cell_sides, defect_cells, NeighbourGraph};
 pub use storage::{Cell, Face, FaceKind, Mesh, OrientedFace, Side, Vertex};
-pub use validity::{validate, ValidityError};
+pub use t1::{t1_transition, T1Lengths, T1Outcome, T1Refusal};
+pub use validity::{
+    check_after_operation, check_region, euler_characteristic, region_euler_characteristic,
+    validate, MeshKind, TopologyRules, ValidityError,
+};

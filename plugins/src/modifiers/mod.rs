@@ -14,3 +14,7 @@ pub mod plate_strain;
 pub mod self_contact;
 /// Shape observables of closed shells: asphericity, mean radius, FvK number.
 pub mod shell_observables;
+/// Which short edges a `t1_transitions` pass swaps, in a deterministic order.
+pub mod t1_selection;
+/// `t1_transitions`: T1 transitions of short edges between steps.
+pub mod t1_transitions;
