@@ -28,14 +28,14 @@ pub struct AcceptedField {
 /// Empty when `T` is not a plain struct (a map, `flatten`, `transparent`), where serde does not
 /// list its fields.
 pub fn accepted_fields<T: DeserializeOwned>() -> Vec<AcceptedField> {
-    let names = match T::deserialize(FieldNames) {
+    let names = match T::deserialize(StructProbe { field: None }) {
         Err(Probe::Fields(names)) => names,
         _ => return Vec::new(),
     };
     names
         .iter()
         .map(|&name| {
-            let reads = match T::deserialize(OneField(name)) {
+            let reads = match T::deserialize(StructProbe { field: Some(name) }) {
                 Err(Probe::Reads(reads)) => reads,
                 Err(other) => format!("unknown ({other})"),
                 Ok(_) => "unknown".to_owned(),
@@ -71,10 +71,13 @@ impl de::Error for Probe {
     }
 }
 
-/// Answers `deserialize_struct` with the field list; anything else is not a struct.
-struct FieldNames;
+/// A struct for `Deserialize` to read: with `field: None` it answers `deserialize_struct` with
+/// the field list; with `Some(name)` it holds that one field, whose value is [`TypeProbe`].
+struct StructProbe {
+    field: Option<&'static str>,
+}
 
-impl<'de> Deserializer<'de> for FieldNames {
+impl<'de> Deserializer<'de> for StructProbe {
     type Error = Probe;
 
     fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Probe> {
@@ -85,35 +88,12 @@ impl<'de> Deserializer<'de> for FieldNames {
         self,
         _: &'static str,
         fields: &'static [&'static str],
-        _: V,
-    ) -> Result<V::Value, Probe> {
-        Err(Probe::Fields(fields))
-    }
-
-    serde::forward_to_deserialize_any! {
-        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
-        option unit unit_struct newtype_struct seq tuple tuple_struct map enum identifier
-        ignored_any
-    }
-}
-
-/// A struct with a single field, whose value is [`TypeProbe`].
-struct OneField(&'static str);
-
-impl<'de> Deserializer<'de> for OneField {
-    type Error = Probe;
-
-    fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Probe> {
-        Err(Probe::Other("not a struct".into()))
-    }
-
-    fn deserialize_struct<V: Visitor<'de>>(
-        self,
-        _: &'static str,
-        _: &'static [&'static str],
         visitor: V,
     ) -> Result<V::Value, Probe> {
-        visitor.visit_map(OneFieldMap { name: Some(self.0) })
+        match self.field {
+            None => Err(Probe::Fields(fields)),
+            Some(name) => visitor.visit_map(OneFieldMap { name: Some(name) }),
+        }
     }
 
     serde::forward_to_deserialize_any! {
