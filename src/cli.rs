@@ -49,12 +49,28 @@ enum Command {
     Sweep(commands::sweep::SweepArgs),
 }
 
+/// Most worker threads accepted: far above any core count epivm runs on, far below the 10⁵ that
+/// made `check` spend a minute spawning threads.
+const MAX_THREADS: usize = 1024;
+
+/// A closed pipe ends the process quietly, as it does `cat` or `grep`: Rust ignores SIGPIPE, so
+/// `epivm sweep … | head -0` panicked in `println!` ("failed printing to stdout").
+fn die_quietly_on_a_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of one signal at the start of `main`, before any
+    // thread exists; no handler is installed.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 /// Runs the command line of the process (`std::env::args`) and returns its exit code.
 pub fn main() -> ExitCode {
+    die_quietly_on_a_closed_pipe();
     let cli = Cli::parse();
     if let Some(threads) = cli.threads {
-        if threads == 0 {
-            eprintln!("error: --threads: must be at least 1");
+        if threads == 0 || threads > MAX_THREADS {
+            eprintln!("error: --threads: must be between 1 and {MAX_THREADS}, got {threads}");
             return ExitCode::from(2);
         }
         if let Err(e) = rayon::ThreadPoolBuilder::new()

@@ -127,3 +127,12 @@ fn missing_scene_file_is_an_error() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("cannot read scene"));
 }
+
+#[test]
+fn a_mistyped_parameter_is_named_by_its_field_not_its_block() {
+    // `generator.params: Expected i64 but found the string "6"` named only the block.
+    check_fails(
+        &plate_scene("nx: \"6\", ny: 2", SOLVER, ""),
+        &["generator.params.nx:", "\"6\""],
+    );
+}

@@ -119,3 +119,36 @@ fn theory_refuses_a_negative_tension_as_a_value_not_as_an_unknown_flag() {
         stderr(&out)
     );
 }
+
+#[test]
+fn a_closed_stdout_pipe_ends_the_process_quietly_not_with_a_panic() {
+    // `epivm sweep … | head -0` panicked with "failed printing to stdout: Broken pipe".
+    use std::process::Stdio;
+    let mut child = epivm()
+        .args(["plugins"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before epivm writes
+    let out = child.wait_with_output().unwrap();
+    let err = stderr(&out);
+    assert!(
+        !err.contains("panicked") && !err.contains("Broken pipe"),
+        "{err}"
+    );
+    assert_ne!(out.status.code(), Some(101), "{err}");
+}
+
+#[test]
+fn an_absurd_thread_count_is_refused_at_once() {
+    // `--threads 100000` spent over a minute spawning threads in `check`.
+    let (out, elapsed) = timed(&["--threads", "100000", "plugins"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("--threads: must be between 1 and 1024"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(elapsed < Duration::from_secs(5), "took {elapsed:?}");
+}

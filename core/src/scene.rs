@@ -242,7 +242,8 @@ mod tests {
             .params("generator")
             .parse::<GeneratorParams>()
             .unwrap_err();
-        assert_eq!(err.field, "generator.params");
+        // The path to the offending key, through serde_path_to_error.
+        assert_eq!(err.field, "generator.params.gama");
         assert!(err.message.contains("gama"), "{err}");
     }
 

@@ -50,13 +50,20 @@ impl Params {
 
     /// Deserialises into `T`; unknown or mistyped fields give an error naming the field.
     pub fn parse<T: DeserializeOwned>(&self) -> Result<T, ConfigError> {
-        self.value.clone().into_rust::<T>().map_err(|e| {
-            let mut message = e.to_string();
+        // serde_path_to_error tracks where in the value the error arose, so a mistyped field is
+        // named (`generator.params.h`), not only its block (`generator.params`).
+        serde_path_to_error::deserialize::<_, T>(self.value.clone()).map_err(|e| {
+            let path = e.path().to_string();
+            let mut message = e.into_inner().to_string();
             // A bare identifier (`action: stop`) reaches here as the unit value.
             if message.contains("unit value") {
                 message += " (write named options as strings, e.g. action: \"stop\")";
             }
-            ConfigError::new(self.field.clone(), message)
+            let field = match path.as_str() {
+                "" | "." => self.field.clone(),
+                inner => format!("{}.{inner}", self.field),
+            };
+            ConfigError::new(field, message)
         })
     }
 

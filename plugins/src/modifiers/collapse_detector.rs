@@ -271,7 +271,7 @@ mod tests {
         );
         assert_eq!(parse("()").unwrap().action, CollapseAction::Continue);
         let unknown = parse(r#"(action: "halt")"#).unwrap_err();
-        assert_eq!(unknown.field, "modifiers[0].params");
+        assert_eq!(unknown.field, "modifiers[0].params.action");
         assert!(
             unknown.message.contains("expected continue | stop"),
             "{unknown}"

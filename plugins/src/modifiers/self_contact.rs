@@ -18,10 +18,11 @@ use crate::contact::{fan_triangles, intersecting_pairs};
 /// What a contact does to the run, written as a string in scenes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
+// Variants without doc comments: schemars then lists the names as a plain string enum.
 pub enum ContactAction {
-    /// Report in the summary, keep running.
+    // Report in the summary, keep running.
     Continue,
-    /// End the run with a diagnosis.
+    // End the run with a diagnosis.
     Stop,
 }
 

@@ -16,15 +16,16 @@ use serde::{Deserialize, Serialize};
     Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
 )]
 #[serde(rename_all = "lowercase")]
+// Variants without doc comments: schemars then lists the names as a plain string enum.
 pub enum LengthMeasure {
-    /// The apical edge alone.
+    // The apical edge alone.
     Apical,
-    /// The basal edge alone.
+    // The basal edge alone.
     Basal,
-    /// Both: each of the two is below the threshold (OrganoidChaste's rule).
+    // Both: each of the two is below the threshold (OrganoidChaste's rule).
     #[default]
     Both,
-    /// The mean of the two.
+    // The mean of the two.
     Mean,
 }
 

@@ -120,6 +120,9 @@ fn local_error(dt: f64, f0: &[V3], f1: &[V3]) -> f64 {
     0.5 * dt * worst.fold(0.0, f64::max)
 }
 
+// `reset` after a population change is the default, `initialize` again: the solver keeps no
+// memory but the current measurement, and the time step it reached is kept (one too long after
+// the change is rejected and shortened as at any step).
 impl Solver for AdaptiveEuler {
     fn initialize(
         &mut self,
@@ -130,18 +133,6 @@ impl Solver for AdaptiveEuler {
         let report = current.report(self.dt, 0);
         self.current = Some(current);
         Ok(report)
-    }
-
-    /// Adaptive Euler keeps no memory of the energy but the current measurement, measured anew; the
-    /// time step it had reached is kept (a step that is too long after the change is rejected
-    /// and shortened as at any step).
-    fn reset(
-        &mut self,
-        system: &mut System,
-        state: &mut SolverState,
-        _changes: &Changes,
-    ) -> Result<StepReport, Diagnosis> {
-        self.initialize(system, state)
     }
 
     fn step(

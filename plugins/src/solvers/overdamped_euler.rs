@@ -52,6 +52,9 @@ impl OverdampedEuler {
     }
 }
 
+// `reset` after a population change is the default, `initialize` again: the solver keeps no
+// memory but the current measurement, and the time step it reached is kept (one too long after
+// the change is rejected and shortened as at any step).
 impl Solver for OverdampedEuler {
     fn initialize(
         &mut self,
@@ -62,18 +65,6 @@ impl Solver for OverdampedEuler {
         let report = current.report(self.dt, 0);
         self.current = Some(current);
         Ok(report)
-    }
-
-    /// Euler keeps no memory of the energy but the current measurement, measured anew; the
-    /// time step it had reached is kept (a step that is too long after the change is rejected
-    /// and shortened as at any step).
-    fn reset(
-        &mut self,
-        system: &mut System,
-        state: &mut SolverState,
-        _changes: &Changes,
-    ) -> Result<StepReport, Diagnosis> {
-        self.initialize(system, state)
     }
 
     fn step(
