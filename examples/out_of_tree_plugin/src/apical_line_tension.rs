@@ -63,9 +63,13 @@ impl ApicalLineTension {
 
     fn scatter_for(&self, index: &MeshIndex) -> Scatter {
         let faces = &self.faces;
-        Scatter::new(index.vertex_count(), faces.len(), |i| {
-            index.face_vertices(faces[i].0)
-        })
+        // Keyed on the topology version: a T1 keeps the counts but not the layout.
+        Scatter::new(
+            index.topology_version,
+            index.vertex_count(),
+            faces.len(),
+            |i| index.face_vertices(faces[i].0),
+        )
     }
 
     /// The corners of face `face` at positions `x`, into `out`.
@@ -117,7 +121,8 @@ impl Force for ApicalLineTension {
             Self::line_energy(points, lambda, out)
         };
         let vertices = config.index.vertex_count();
-        if self.scatter.fits(self.faces.len(), vertices) {
+        let version = config.index.topology_version;
+        if self.scatter.fits(version, self.faces.len(), vertices) {
             self.scatter.accumulate(gradient, kernel)
         } else {
             self.scatter_for(config.index).accumulate(gradient, kernel)
