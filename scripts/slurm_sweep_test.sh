@@ -16,8 +16,10 @@ fi
 
 work=$(mktemp -d /tmp/epivm-slurm.XXXXXX)
 started=()
+started_munged=""
 cleanup() {
     for pid in "${started[@]}"; do kill "$pid" 2>/dev/null || true; done
+    [ -z "$started_munged" ] || pkill -x munged || true
     sleep 1
     rm -rf "$work"
 }
@@ -31,8 +33,8 @@ if ! pgrep -x munged >/dev/null; then
     mkdir -p /run/munge /var/lib/munge /var/log/munge
     chown munge:munge /run/munge /var/lib/munge /var/log/munge
     runuser -u munge -- /usr/sbin/munged
+    started_munged=1 # stopped by name at the end: it forks, so its pid is not known here
     sleep 1
-    started+=("$(pgrep -x munged)")
 fi
 
 host=$(hostname -s)
