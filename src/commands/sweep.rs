@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use epivm_core::error::EpivmError;
 
-use crate::sweep::slurm::{write_scripts, SlurmOptions};
+use crate::sweep::slurm::{write_scripts, SlurmOptions, SweepJob};
 use crate::sweep::{load, merge, run_shard, PointResult, Shard};
 
 /// Options of `epivm sweep`.
@@ -121,8 +121,13 @@ fn slurm(
     };
     let epivm = std::env::current_exe().map_err(|e| EpivmError::io("epivm", e))?;
     let (sweep, out) = (absolute(&args.sweep)?, absolute(output)?);
-    let files = write_scripts(&epivm, &sweep, &out, name, &options)
-        .map_err(|e| EpivmError::io(out.join("slurm"), e))?;
+    let job = SweepJob {
+        epivm: &epivm,
+        sweep: &sweep,
+        out: &out,
+        name,
+    };
+    let files = write_scripts(&job, &options).map_err(|e| EpivmError::io(out.join("slurm"), e))?;
     println!(
         "{name}: {points} points in {} shards; submit with\n  {}\n(array: {}, merge: {})",
         options.shards,

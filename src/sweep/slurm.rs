@@ -52,63 +52,73 @@ fn header(name: &str, options: &SlurmOptions, log: &Path, cpus: usize) -> String
     text
 }
 
-/// The array script's text: task `$SLURM_ARRAY_TASK_ID` runs its shard.
-pub fn array_script(
-    epivm: &Path,
-    sweep: &Path,
-    out: &Path,
-    name: &str,
-    options: &SlurmOptions,
-) -> String {
-    let mut text = header(
-        &format!("epivm-{name}"),
-        options,
-        &out.join("slurm").join("shard_%a.log"),
-        options.cpus_per_task,
-    );
-    text += &format!("#SBATCH --array=0-{}\n", options.shards - 1);
-    text += &format!(
-        "set -euo pipefail\nexec {} sweep {} --out {} --shard \"$SLURM_ARRAY_TASK_ID/{}\" \
-         --jobs \"${{SLURM_CPUS_PER_TASK:-1}}\" --quiet\n",
-        quote(epivm),
-        quote(sweep),
-        quote(out),
-        options.shards
-    );
-    text
+/// What the scripts run: the `epivm` binary, the sweep file and its output folder (absolute).
+pub struct SweepJob<'a> {
+    /// The `epivm` binary the tasks run.
+    pub epivm: &'a Path,
+    /// The sweep file.
+    pub sweep: &'a Path,
+    /// The output folder every shard writes into.
+    pub out: &'a Path,
+    /// The sweep's name (job names `epivm-NAME`, `epivm-NAME-merge`).
+    pub name: &'a str,
 }
 
-/// The merge script's text.
-pub fn merge_script(
-    epivm: &Path,
-    sweep: &Path,
-    out: &Path,
-    name: &str,
-    options: &SlurmOptions,
-) -> String {
-    let mut text = header(
-        &format!("epivm-{name}-merge"),
-        options,
-        &out.join("slurm").join("merge.log"),
-        1,
-    );
-    text += &format!(
-        "set -euo pipefail\nexec {} sweep {} --out {} --merge\n",
-        quote(epivm),
-        quote(sweep),
-        quote(out)
-    );
-    text
+impl SweepJob<'_> {
+    /// A job script: the header, any extra `#SBATCH` lines, then `epivm sweep SWEEP --out OUT`
+    /// with `arguments`.
+    fn script(
+        &self,
+        job: &str,
+        log: &str,
+        cpus: usize,
+        extra: &str,
+        arguments: &str,
+        options: &SlurmOptions,
+    ) -> String {
+        let log = self.out.join("slurm").join(log);
+        let mut text = header(job, options, &log, cpus);
+        text += extra;
+        text += &format!(
+            "set -euo pipefail\nexec {} sweep {} --out {} {arguments}\n",
+            quote(self.epivm),
+            quote(self.sweep),
+            quote(self.out)
+        );
+        text
+    }
+
+    /// The array script's text: task `$SLURM_ARRAY_TASK_ID` runs its shard.
+    pub fn array_script(&self, options: &SlurmOptions) -> String {
+        self.script(
+            &format!("epivm-{}", self.name),
+            "shard_%a.log",
+            options.cpus_per_task,
+            &format!("#SBATCH --array=0-{}\n", options.shards - 1),
+            &format!(
+                "--shard \"$SLURM_ARRAY_TASK_ID/{}\" --jobs \"${{SLURM_CPUS_PER_TASK:-1}}\" --quiet",
+                options.shards
+            ),
+            options,
+        )
+    }
+
+    /// The merge script's text.
+    pub fn merge_script(&self, options: &SlurmOptions) -> String {
+        self.script(
+            &format!("epivm-{}-merge", self.name),
+            "merge.log",
+            1,
+            "",
+            "--merge",
+            options,
+        )
+    }
 }
 
-/// Writes the scripts under `out/slurm/` (`epivm`, `sweep` and `out` absolute).
-pub fn write_scripts(
-    epivm: &Path,
-    sweep: &Path,
-    out: &Path,
-    name: &str,
-    options: &SlurmOptions,
-) -> std::io::Result<SlurmFiles> {
+/// Writes the scripts under `out/slurm/`.
+pub fn write_scripts(job: &SweepJob, options: &SlurmOptions) -> std::io::Result<SlurmFiles> {
+    let out = job.out;
     let dir = out.join("slurm");
     std::fs::create_dir_all(&dir)?;
     let files = SlurmFiles {
@@ -125,8 +135,8 @@ pub fn write_scripts(
         quote(&files.merge)
     );
     for (path, text) in [
-        (&files.array, array_script(epivm, sweep, out, name, options)),
-        (&files.merge, merge_script(epivm, sweep, out, name, options)),
+        (&files.array, job.array_script(options)),
+        (&files.merge, job.merge_script(options)),
         (&files.submit, submit),
     ] {
         epivm_writers::atomic::write_atomically(path, |w| {
@@ -155,13 +165,13 @@ mod tests {
             mem: "2G".into(),
             partition: Some("short".into()),
         };
-        let text = array_script(
-            Path::new("/opt/epivm"),
-            Path::new("/data/my sweep.ron"),
-            Path::new("/data/out"),
-            "scan",
-            &options,
-        );
+        let job = SweepJob {
+            epivm: Path::new("/opt/epivm"),
+            sweep: Path::new("/data/my sweep.ron"),
+            out: Path::new("/data/out"),
+            name: "scan",
+        };
+        let text = job.array_script(&options);
         for line in [
             "#SBATCH --array=0-3",
             "#SBATCH --cpus-per-task=2",
