@@ -43,6 +43,7 @@ pub struct Lifecycle {
     reference: SecondaryMap<VertexHandle, V3>,
     events: Events,
     reindexes: usize,
+    seed: u64,
 }
 
 /// The parts of a run the lifecycle changes.
@@ -71,6 +72,12 @@ impl Lifecycle {
         }
     }
 
+    /// The same lifecycle handing `seed` (the scene's) to the modifiers' population hooks.
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
     /// The events so far, by kind.
     pub fn events(&self) -> &Events {
         &self.events
@@ -89,7 +96,19 @@ impl Lifecycle {
         modifiers: &mut [Box<dyn Modifier>],
         run: Run,
     ) -> Result<Option<StepReport>, Diagnosis> {
-        let (step, time) = (run.state.step, run.state.time);
+        let time = run.state.time;
+        self.update_population_at(modifiers, run, time)
+    }
+
+    /// [`Self::update_population`] with the processes' clock at `time` instead of the solver's
+    /// (quasi-static dynamics: stages × increment, see `scene::Dynamics`).
+    pub fn update_population_at(
+        &mut self,
+        modifiers: &mut [Box<dyn Modifier>],
+        run: Run,
+        time: f64,
+    ) -> Result<Option<StepReport>, Diagnosis> {
+        let step = run.state.step;
         let mut total = Changes::none();
         let mut changed_by: Vec<String> = Vec::new();
         let mut synced = false;
@@ -105,7 +124,8 @@ impl Lifecycle {
                 current_index,
                 current_positions,
                 synced,
-            );
+            )
+            .with_seed(self.seed);
             let changes = modifier.update_population(&mut context)?;
             synced = context.is_synced();
             let moved = run.population.mesh.topology_version() != current_index.topology_version;

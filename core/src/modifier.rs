@@ -40,6 +40,7 @@ pub struct PopulationContext<'a> {
     index: &'a MeshIndex,
     positions: &'a [Vector3<f64>],
     synced: bool,
+    seed: u64,
 }
 
 impl<'a> PopulationContext<'a> {
@@ -60,7 +61,20 @@ impl<'a> PopulationContext<'a> {
             index,
             positions,
             synced,
+            seed: 0,
         }
+    }
+
+    /// The same context with the scene's seed (0 unless set): a modifier's randomness is a pure
+    /// function of it, the step and stable cell ids (`SplitMix64::keyed`).
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// The scene's seed.
+    pub fn seed(&self) -> u64 {
+        self.seed
     }
 
     /// The dense index of the topology the last step ran on.
@@ -82,6 +96,11 @@ impl<'a> PopulationContext<'a> {
     /// The per-cell properties (no position sync).
     pub fn properties(&self) -> &CellProperties {
         &self.population.properties
+    }
+
+    /// Stable cell ids, parents and generations (no position sync).
+    pub fn lineage(&self) -> &crate::lineage::Lineage {
+        &self.population.lineage
     }
 
     /// The per-cell properties, to change (report [`Changes::properties`]); no position sync.

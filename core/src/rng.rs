@@ -13,6 +13,16 @@ impl SplitMix64 {
     pub fn new(seed: u64) -> Self {
         Self(seed)
     }
+    /// A generator that is a pure function of `keys` (e.g. seed, step, stable cell id): the same
+    /// keys give the same numbers whatever else was drawn, so a process that draws from it keeps
+    /// no state a checkpoint would need.
+    pub fn keyed(keys: &[u64]) -> Self {
+        let mut h = 0x243F_6A88_85A3_08D3_u64;
+        for &k in keys {
+            h = SplitMix64::new(h ^ k).next_u64();
+        }
+        Self(h)
+    }
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);

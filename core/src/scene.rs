@@ -55,6 +55,8 @@ pub struct StoppingRule {
     pub energy_change: Option<f64>,
     /// Give up (not converged) after this many steps.
     pub max_steps: usize,
+    /// Stop once the population has at least this many cells (growth runs; absent: never).
+    pub max_cells: Option<usize>,
 }
 
 impl Default for StoppingRule {
@@ -63,6 +65,7 @@ impl Default for StoppingRule {
             max_force: 1e-6,
             energy_change: None,
             max_steps: 100_000,
+            max_cells: None,
         }
     }
 }
@@ -79,6 +82,25 @@ pub struct SolverSpec {
     /// When the run stops.
     #[serde(default)]
     pub stop: StoppingRule,
+}
+
+/// How the processes (modifiers' population hooks: growth, division, T1s, ...) interleave with
+/// the solver. Both run the same processes; they differ in when and on which clock.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Dynamics {
+    /// The processes run after every solver step on the solver's clock (the overdamped Euler's
+    /// Σ dt): growth and relaxation happen together, as in the paper's time stepping.
+    #[default]
+    Overdamped,
+    /// The processes run only once the solver has met the stopping rule (`max_force`, or
+    /// `energy_change`): each such stage advances the processes' clock by `increment`, then the
+    /// population changes (grow, divide, T1s) and the solver relaxes again. The run ends when a
+    /// stage changes nothing and nothing is pending, or at `max_steps` / `max_cells`.
+    QuasiStatic {
+        /// Process time per stage (the growth increment).
+        increment: f64,
+    },
 }
 
 /// A writer and its cadence.
@@ -123,6 +145,9 @@ pub struct Scene {
     pub modifiers: Vec<ComponentSpec>,
     /// The solver and its stopping rule.
     pub solver: SolverSpec,
+    /// When the processes run: after every step (default) or at relaxed stages.
+    #[serde(default)]
+    pub dynamics: Dynamics,
     /// Output formats and cadences.
     #[serde(default)]
     pub writers: Vec<WriterSpec>,
@@ -146,6 +171,7 @@ impl Scene {
             .from_str(text)
             .map_err(|e| ConfigError::new(origin, format!("malformed scene: {e}")))?;
         scene.check_stopping_rule()?;
+        scene.check_dynamics()?;
         scene.check_stability()?;
         Ok(scene)
     }
@@ -171,6 +197,18 @@ impl Scene {
                 format!("analyses[{i}].name"),
                 "`stability` is already requested by the scene's `stability` field; give it once",
             ));
+        }
+        Ok(())
+    }
+
+    fn check_dynamics(&self) -> Result<(), ConfigError> {
+        if let Dynamics::QuasiStatic { increment } = self.dynamics {
+            if !(increment.is_finite() && increment > 0.0) {
+                return Err(ConfigError::new(
+                    "dynamics.increment",
+                    format!("must be a positive number, got {increment}"),
+                ));
+            }
         }
         Ok(())
     }
@@ -280,6 +318,19 @@ mod tests {
             Scene::from_ron(&text, "t").unwrap().analyses[0].name,
             "stability"
         );
+    }
+
+    #[test]
+    fn dynamics_default_to_overdamped_and_a_quasi_static_increment_must_be_positive() {
+        assert_eq!(
+            Scene::from_ron(MINIMAL, "t").unwrap().dynamics,
+            Dynamics::Overdamped
+        );
+        let with = |d: &str| MINIMAL.replace("writers:", &format!("dynamics: {d}, writers:"));
+        let scene = Scene::from_ron(&with("QuasiStatic(increment: 0.5)"), "t").unwrap();
+        assert_eq!(scene.dynamics, Dynamics::QuasiStatic { increment: 0.5 });
+        let err = Scene::from_ron(&with("QuasiStatic(increment: 0.0)"), "t").unwrap_err();
+        assert_eq!(err.field, "dynamics.increment");
     }
 
     #[test]

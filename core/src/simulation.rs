@@ -19,7 +19,7 @@ use crate::modifier::{CellData, Modifier, StepContext};
 use crate::params::Params;
 use crate::population::Population;
 use crate::registry::{self, Registered};
-use crate::scene::{ComponentSpec, Scene, StoppingRule};
+use crate::scene::{ComponentSpec, Dynamics, Scene, StoppingRule};
 use crate::solver::{Solver, SolverState, StepReport};
 use crate::stability::StabilityAnalysis;
 use crate::summary::Summary;
@@ -69,6 +69,8 @@ pub struct Simulation {
     analysis_cell_data: CellData,
     /// The solver's inner iterations summed over the steps so far (`Summary::iterations`).
     iterations: usize,
+    /// Relaxed stages so far (quasi-static dynamics; see [`Dynamics`]).
+    stages: usize,
 }
 
 /// How a run ended.
@@ -129,7 +131,7 @@ impl Simulation {
         let index = MeshIndex::build(&population.mesh);
         let mut positions = index.gather_positions(&population.mesh);
         validate(&index, &positions)?;
-        let lifecycle = Lifecycle::new(&index, &positions);
+        let lifecycle = Lifecycle::new(&index, &positions).with_seed(scene.seed);
         let mut system = System::new(index, forces, constraints);
         system.setup(&population, &positions)?;
         system.initial_positions(&mut positions);
@@ -175,6 +177,7 @@ impl Simulation {
             lifecycle,
             analysis_cell_data: Vec::new(),
             iterations: 0,
+            stages: 0,
         })
     }
 
@@ -257,6 +260,9 @@ impl Simulation {
         let observables = self.system.observables(&self.state.positions);
         summary.observables.extend(observables);
         summary.observables.extend(analysed);
+        if matches!(self.scene.dynamics, Dynamics::QuasiStatic { .. }) {
+            (summary.observables).insert("quasi_static_stages".into(), self.stages.into());
+        }
         let context = StepContext {
             step: self.state.step,
             time: self.state.time,
@@ -301,13 +307,28 @@ impl Simulation {
             for m in &mut self.modifiers {
                 m.after_step(&context)?;
             }
+            let relaxed = last.max_force < self.stop.max_force
+                || (self.stop.energy_change)
+                    .is_some_and(|de| (last.energy - previous_energy).abs() < de);
+            let increment = match self.scene.dynamics {
+                Dynamics::Overdamped => None,
+                Dynamics::QuasiStatic { increment } => Some(increment),
+            };
             let run = Run {
                 population: &mut self.population,
                 system: &mut self.system,
                 state: &mut self.state,
                 solver: self.solver.as_mut(),
             };
-            let changed = self.lifecycle.update_population(&mut self.modifiers, run)?;
+            let changed = match increment {
+                None => self.lifecycle.update_population(&mut self.modifiers, run)?,
+                Some(increment) if relaxed => {
+                    self.stages += 1;
+                    let clock = self.stages as f64 * increment;
+                    (self.lifecycle).update_population_at(&mut self.modifiers, run, clock)?
+                }
+                Some(_) => None,
+            };
             if let Some(report) = &changed {
                 *last = report.clone();
             }
@@ -321,8 +342,9 @@ impl Simulation {
                     .map(|(kind, record)| (kind.clone(), record.count))
                     .collect(),
             });
-            let (step, time) = (self.state.step, self.state.time);
-            let pending = self.modifiers.iter().any(|m| m.pending(step, time));
+            let step = self.state.step;
+            let clock = increment.map_or(self.state.time, |i| self.stages as f64 * i);
+            let pending = self.modifiers.iter().any(|m| m.pending(step, clock));
             *converged = !pending
                 && (last.max_force < self.stop.max_force
                     || changed.is_none()
@@ -330,6 +352,10 @@ impl Simulation {
                             .stop
                             .energy_change
                             .is_some_and(|de| (last.energy - previous_energy).abs() < de));
+            let grown = (self.stop.max_cells).is_some_and(|n| self.population.cell_count() >= n);
+            if grown {
+                break;
+            }
             if !*converged && self.writers.iter().any(|w| w.every > 0) {
                 self.population_from_state();
                 self.write_frame(false)?;

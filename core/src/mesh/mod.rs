@@ -3,6 +3,10 @@
 
 /// Incremental face → cells and vertex → faces adjacency.
 pub mod adjacency;
+/// Cell division: a cell split by a plane into two daughters, in both sheets at once.
+pub mod division;
+/// Where a cell divides: centre, apico-basal axis, long axis, the division plane.
+pub mod division_plane;
 /// Generational handles for vertices, faces and cells.
 pub mod handles;
 /// Dense, index-based snapshot of the topology used by the numeric kernels.
@@ -23,6 +27,10 @@ pub mod t1;
 pub mod validity;
 
 pub use adjacency::Adjacency;
+pub use division::{divide_cell, DivisionOutcome, DivisionPlane, DivisionRefusal};
+pub use division_plane::{
+    apical_long_axis, apico_basal_axis, cell_centre, cell_volume_of, division_plane,
+};
 pub use handles::{CellHandle, FaceHandle, VertexHandle};
 pub use index::{MeshIndex, NO_CELL, NO_TWIN};
 pub use mutate::MeshEditError;

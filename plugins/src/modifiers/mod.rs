@@ -1,11 +1,15 @@
 //! Simulation modifiers of the 3D vertex model.
 
+/// `cell_division`: cells divide at a size or an age criterion.
+pub mod cell_division;
 /// Detection of collapsing membranes and vanishing edges (paper, Fig. 5(c)).
 pub mod collapse_detector;
 /// Apico-basal tension patterning around topological defects (paper, Fig. 5(d)).
 pub mod defect_patterning;
 /// A piecewise linear schedule of a surface tension on a patch of cells, set between steps.
 pub mod gamma_schedule;
+/// `growth`: target volumes growing with time.
+pub mod growth;
 /// Deflection amplitude, cell heights and supports of a buckled plate (Fig. 4).
 pub mod plate_buckling;
 /// Measured strains, mid-plane area and energy density of a rectangular plate (Figs. 2, 3).
