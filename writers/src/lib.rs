@@ -52,6 +52,8 @@ pub mod polyhedra;
 pub mod pvd;
 /// Atomic `summary.json` output.
 pub mod summary;
+/// `tissue_csv`: a per-frame table of a growing tissue.
+pub mod tissue_csv;
 /// Legacy VTK writer for polyhedral unstructured grids (binary big-endian or ASCII).
 pub mod vtk_legacy;
 /// The registered `vtk` writer plugin.

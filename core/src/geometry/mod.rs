@@ -1,5 +1,7 @@
 //! Geometry kernels on the centroid-fan triangulation: face centroid, area, normal, cell volume.
 
+/// The volume a closed sheet encloses (the lumen) and the asphericity of a closed monolayer.
+pub mod enclosed;
 /// Face kernels: centroid, vector area, area, unit normal and their gradients.
 pub mod face;
 /// Inverted-face detection.

@@ -76,6 +76,24 @@ pub fn cell_sides(index: &MeshIndex) -> Vec<usize> {
         .collect()
 }
 
+/// Smallest and largest side counts [`side_fractions`] reports (the largest counts that many or
+/// more).
+pub const SIDES: std::ops::RangeInclusive<usize> = 3..=9;
+
+/// Fractions of cells with 3, 4, …, ≥ 9 sides ([`SIDES`]; a cell with fewer than 3 counts as 3),
+/// and the mean number of sides.
+pub fn side_fractions(index: &MeshIndex) -> (Vec<f64>, f64) {
+    let sides = cell_sides(index);
+    let n = sides.len().max(1) as f64;
+    let (low, high) = (*SIDES.start(), *SIDES.end());
+    let mut counts = vec![0usize; high - low + 1];
+    for &s in &sides {
+        counts[s.clamp(low, high) - low] += 1;
+    }
+    let mean = sides.iter().sum::<usize>() as f64 / n;
+    (counts.iter().map(|&c| c as f64 / n).collect(), mean)
+}
+
 /// Topological defects relative to a regular coordination: the cells whose number of sides
 /// (lateral faces) is not `regular_sides` (6 for a hexagonal tissue, 4 for a square one).
 pub fn defect_cells(index: &MeshIndex, regular_sides: usize) -> Vec<usize> {

@@ -51,7 +51,8 @@ pub struct GrowthParams {
     /// Stable ids of the generated cells that grow, and their descendants (empty: all cells).
     #[serde(default)]
     pub cells: Vec<u32>,
-    /// No growth after this time (absent: none); the run waits for it (`pending`).
+    /// No growth after this time; the run does not stop on convergence before it (absent: growth
+    /// never ends, and the run stops at the stopping rule's `max_cells` or `max_steps`).
     #[serde(default)]
     pub end_time: Option<f64>,
 }
@@ -145,7 +146,8 @@ impl Modifier for Growth {
     }
 
     fn pending(&self, _step: usize, time: f64) -> bool {
-        self.end_time.is_some_and(|end| time < end)
+        // A tissue that keeps growing never settles: the run ends at `max_cells` or `max_steps`.
+        self.end_time.is_none_or(|end| time < end)
     }
 }
 

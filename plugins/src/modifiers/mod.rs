@@ -22,3 +22,5 @@ pub mod shell_observables;
 pub mod t1_selection;
 /// `t1_transitions`: T1 transitions of short edges between steps.
 pub mod t1_transitions;
+/// Growth-study observables: side distributions, cell count, lumen volume, asphericity.
+pub mod tissue_observables;

@@ -2,6 +2,8 @@
 
 /// Tests of the core's constrained Hessian and stability analysis on this model.
 mod constrained_hessian;
+/// The lumen of a closed shell: a fixed lumen volume (constraint) or a lumen pressure (force).
+pub mod lumen;
 /// Names of the per-cell properties the model reads.
 pub mod properties;
 /// The Hamiltonian E = Σ_cells (Γa·Aa + Γb·Ab + ½ Σ_lateral Γl·Al).
