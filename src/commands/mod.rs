@@ -17,3 +17,5 @@ pub mod reproduce;
 pub mod run;
 pub mod sweep;
 pub mod theory;
+/// `tissue_sides.png` from a growth run's `tissue.csv`.
+pub mod tissue_plot;

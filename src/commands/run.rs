@@ -83,6 +83,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode, EpivmError> {
     for (kind, record) in &s.events {
         println!("  {kind}: {} event(s)", record.count);
     }
+    // A missing font must not fail a finished run: say so and go on.
+    match super::tissue_plot::plot_tissue_sides(&output) {
+        Ok(Some(path)) => println!("  side distribution plot: {}", path.display()),
+        Ok(None) => {}
+        Err(e) => eprintln!("warning: no side distribution plot: {e}"),
+    }
     if let Some(d) = &outcome.diagnosis {
         eprintln!("error: simulation diverged: {d}");
         return Ok(ExitCode::from(3));
