@@ -42,8 +42,10 @@ pub enum GrowthLaw {
 pub struct GrowthParams {
     /// "linear" (rate in volume per unit time) or "exponential" (rate per unit time).
     #[serde(deserialize_with = "epivm_core::params::named")]
+    #[schemars(example = &"exponential")]
     pub law: GrowthLaw,
     /// The growth rate r (non-negative).
+    #[schemars(example = 0.05)]
     pub rate: f64,
     /// Relative half-width of each cell's uniform rate noise, in [0, 1) (0: none).
     #[serde(default)]

@@ -165,6 +165,7 @@ epivm_core::register!(Constraint, LumenVolume, "lumen_volume", "exact lumen volu
 #[serde(deny_unknown_fields)]
 pub struct LumenPressureParams {
     /// The lumen pressure P (E = −P·V_L; positive inflates).
+    #[schemars(example = 0.05)]
     pressure: f64,
     /// "apical" (default) or "basal": the sheet bounding the lumen.
     #[serde(default, deserialize_with = "epivm_core::params::named")]
