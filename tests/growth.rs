@@ -124,7 +124,7 @@ fn volumes_follow_linearly_growing_targets_exactly() {
 /// parents are earlier ids; the mesh is valid at the end.
 #[test]
 fn divisions_in_a_growing_run_keep_volumes_exact_and_record_the_lineage() {
-    let (simulation, outcome, watch) = run(scene("exponential", 1.0, "", EULER, 200));
+    let (simulation, outcome, watch) = run(scene("exponential", 0.5, "", EULER, 400));
     let divisions = outcome
         .summary
         .events
@@ -181,7 +181,14 @@ fn daughters_share_the_mothers_volume_at_the_split_on_curved_and_noisy_meshes() 
         let mut division = CellDivision::by_volume(2.0, Orientation::LongAxis);
         let mut context = PopulationContext::new(1, 0.0, &mut population, &index, &x, false);
         let changes = division.update_population(&mut context).unwrap();
+        // A plane that would cut off a triangle or fold a face is refused; the rest divide.
+        let divided = changes.events.iter().filter(|e| *e == "division").count();
         assert_eq!(changes.events.len(), mothers.len(), "{:?}", changes.events);
+        assert!(
+            divided * 2 >= mothers.len(),
+            "{divided} of {} divided",
+            mothers.len()
+        );
         assert!(mothers.len() >= 5, "{} mothers", mothers.len());
         let (mut system, mut y) = system(&population);
         system.restore(&mut y, 0).unwrap();
@@ -191,6 +198,9 @@ fn daughters_share_the_mothers_volume_at_the_split_on_curved_and_noisy_meshes() 
                 .filter(|(c, _)| population.lineage.record(*c).unwrap().parent == Some(id))
                 .map(|(c, _)| c)
                 .collect();
+            if daughters.is_empty() {
+                continue; // refused
+            }
             assert_eq!(daughters.len(), 2);
             let target = |c| population.properties.get(TARGET_VOLUME, c).unwrap();
             assert_eq!(target(daughters[0]), target(daughters[1]));
@@ -237,7 +247,7 @@ fn growth_runs_are_bitwise_identical_on_one_and_two_threads() {
             .build()
             .unwrap();
         pool.install(|| {
-            let (simulation, outcome, _) = run(scene("exponential", 1.0, "", EULER, 150));
+            let (simulation, outcome, _) = run(scene("exponential", 0.5, "", EULER, 300));
             let population = &simulation.population;
             let lineage: Vec<_> = (population.mesh.cells())
                 .map(|(c, _)| *population.lineage.record(c).unwrap())

@@ -19,7 +19,10 @@
 //! by the face's non-planarity, which the volume constraint's restore removes.
 //!
 //! Refused (an error, the mesh untouched): a cell that is not a monolayer prism, a plane that
-//! does not cross the apical face in exactly two edges, a non-finite plane.
+//! does not cross the apical face in exactly two edges, a plane that cuts two adjacent edges (a
+//! daughter would be a triangle; a triangle therefore never divides), a non-finite plane, and a
+//! split that
+//! would leave a daughter or a neighbour with a folded face (tried, then undone).
 
 use nalgebra::Vector3;
 
@@ -78,6 +81,18 @@ pub enum DivisionRefusal {
         /// How many edges change sign.
         crossings: usize,
     },
+    /// The split would leave a daughter or a neighbour with a face folded back towards its
+    /// vertex mean (the solvers' inverted-face test), e.g. a cut very close to a vertex of a
+    /// strongly non-convex face.
+    #[error("the division would leave a cell with a folded face")]
+    WouldInvert {
+        /// The first such cell (after the split: a daughter or a neighbour).
+        cell: CellHandle,
+    },
+    /// The plane cuts two adjacent edges: one daughter would be a triangle (vertex models
+    /// without T2 transitions cannot resolve shrinking triangles, so none are made by division).
+    #[error("the plane cuts two adjacent edges: a daughter would be a triangle")]
+    TriangleDaughter,
     /// A plane with a non-finite point or normal, or a zero normal.
     #[error("the division plane is not finite")]
     BadPlane,
@@ -118,6 +133,8 @@ pub fn divide_cell(
     let apical = sheet_face(mesh, &faces, FaceKind::Apical)?;
     let basal = sheet_face(mesh, &faces, FaceKind::Basal)?;
     let crossings = crossings(mesh, apical.face, plane)?;
+    // Kept to undo a split that folds a face (checked at the end, on the cells it touched).
+    let backup = mesh.clone();
     let mut touched: Vec<CellHandle> = neighbours(mesh, cell, &faces);
     #[cfg(debug_assertions)]
     let euler_before = {
@@ -216,6 +233,10 @@ pub fn divide_cell(
             .expect("no cell uses the mother's sheet faces");
     }
     touched.extend(daughters);
+    if let Some(&cell) = touched.iter().find(|&&c| has_folded_face(mesh, c)) {
+        *mesh = backup;
+        return Err(DivisionRefusal::WouldInvert { cell });
+    }
     #[cfg(debug_assertions)]
     if let Err(e) = super::validity::check_region(mesh, &touched, euler_before) {
         panic!("division left an invalid mesh: {e}");
@@ -225,6 +246,28 @@ pub fn divide_cell(
         daughters,
         new_face,
         new_vertices: [m1, m2],
+    })
+}
+
+/// Whether a face of `cell`, as the cell sees it, points back at the cell's vertex mean (the
+/// solvers' inverted-face test, `geometry::quality`).
+fn has_folded_face(mesh: &Mesh, cell: CellHandle) -> bool {
+    let faces = &mesh.cell(cell).expect("live").faces;
+    let mut vertices: Vec<VertexHandle> = faces
+        .iter()
+        .flat_map(|o| mesh.face(o.face).expect("live").vertices.iter().copied())
+        .collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    let position = |v: VertexHandle| mesh.vertex(v).expect("live").position;
+    let centre = vertices.iter().map(|&v| position(v)).sum::<V3>() / vertices.len() as f64;
+    faces.iter().any(|o| {
+        let points: Vec<V3> = (mesh.face(o.face).expect("live").vertices.iter())
+            .map(|&v| position(v))
+            .collect();
+        let area = crate::geometry::vector_area(&points);
+        let outward = if o.reversed { -area } else { area };
+        (crate::geometry::centroid(&points) - centre).dot(&outward) <= 0.0
     })
 }
 
@@ -281,6 +324,7 @@ fn crossings(
         t.and_then(|t| mesh.vertex(t)).map(|x| x.position)
     };
     let mut found = Vec::new();
+    let mut edges = Vec::new();
     for i in 0..n {
         let (u, w) = (loop_[i], loop_[(i + 1) % n]);
         let (du, dw) = (plane.distance(&position(u)), plane.distance(&position(w)));
@@ -300,6 +344,7 @@ fn crossings(
         } else {
             t
         };
+        edges.push(i);
         found.push(Crossing {
             u,
             w,
@@ -312,6 +357,12 @@ fn crossings(
         return Err(DivisionRefusal::Crossings {
             crossings: found.len(),
         });
+    }
+    // Each daughter keeps the mother's vertices on its side plus the two new ones.
+    let between = edges[1] - edges[0];
+    let sides = 2 + between.min(n - between);
+    if sides < 4 {
+        return Err(DivisionRefusal::TriangleDaughter);
     }
     Ok(found)
 }

@@ -106,7 +106,9 @@ pub fn division_plane(
     let axis = apico_basal_axis(mesh, cell).ok_or(missing.clone())?;
     let point = cell_centre(mesh, cell).ok_or(missing)?;
     let normal = direction - direction.dot(&axis) * axis;
-    if !(normal.norm() > 1e-9 * direction.norm()) {
+    // Also refuses a non-finite direction (NaN compares false).
+    let along_axis = normal.norm().partial_cmp(&(1e-9 * direction.norm()));
+    if along_axis != Some(std::cmp::Ordering::Greater) {
         return Err(DivisionRefusal::BadPlane);
     }
     Ok(DivisionPlane {
