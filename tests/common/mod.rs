@@ -82,3 +82,49 @@ pub fn reproduce_quick(figure: &str, out: &Path) -> String {
     assert!(o.status.success(), "{}", stderr(&o));
     String::from_utf8(o.stdout).unwrap()
 }
+
+/// The program named by the environment variable `var`. Tests calling this carry
+/// `#[cfg_attr(not(CFG), ignore = ...)]` with the cfg `writers/build.rs` sets when `var` was set
+/// at build time, so they are reported as ignored when it is missing; run with `--ignored`
+/// regardless, they fail here saying what is missing.
+pub fn external_program(var: &str, what: &str) -> String {
+    std::env::var(var)
+        .ok()
+        .filter(|p| !p.is_empty())
+        .unwrap_or_else(|| panic!("{var} is not set: this test needs {what}"))
+}
+
+/// A Python with the `vtk` package (`EPIVM_VTK_PYTHON`).
+pub fn vtk_python() -> String {
+    external_program("EPIVM_VTK_PYTHON", "a Python with the vtk package")
+}
+
+/// ParaView's `pvpython` (`EPIVM_PVPYTHON`).
+pub fn pvpython() -> String {
+    external_program("EPIVM_PVPYTHON", "ParaView's pvpython")
+}
+
+/// Runs `program [args] scripts/SCRIPT FILE` and parses the JSON it prints.
+pub fn run_script(program: &str, args: &[&str], script: &str, file: &Path) -> serde_json::Value {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scripts")
+        .join(script);
+    let out = Command::new(program)
+        .args(args)
+        .arg(&script)
+        .arg(file)
+        .output()
+        .unwrap_or_else(|e| panic!("run {program} {}: {e}", script.display()));
+    assert!(
+        out.status.success(),
+        "{} failed: {}",
+        script.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("the script prints JSON")
+}
+
+/// `scripts/check_vtk.py`'s summary of `file` (a frame or a collection) as VTK reads it.
+pub fn read_with_vtk(python: &str, file: &Path) -> serde_json::Value {
+    run_script(python, &[], "check_vtk.py", file)
+}

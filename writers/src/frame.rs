@@ -5,36 +5,88 @@
 //! cell's faces of that kind), `height` (distance between the apical and basal centroids, 0 for a
 //! cell without both), every per-cell property of the
 //! population (e.g. `gamma_apical`, `gamma_basal`) and the arrays modifiers offer.
+//!
+//! Faces are written as the model's centroid fans by default ([`FaceMode::Fan`]): every face's
+//! passive centroid (the mean of its vertices, `epivm_core::geometry::centroid`) is a point
+//! after the mesh vertices, and every n-gon becomes the n triangles (centroid, r_i, r_{i+1}) the
+//! model's areas and volumes are sums over, so any divergence-theorem volume of the written
+//! polyhedra is the model's. [`FaceMode::Polygon`] writes the mesh's polygons as they are (for
+//! rendering: no fan edges), whose non-planar faces VTK triangulates its own way.
 
-use epivm_core::geometry::{cell_heights, cell_volume, sheet_measure};
+use epivm_core::geometry::{cell_heights, cell_volume, centroid, sheet_measure};
 use epivm_core::mesh::cell_sides;
 use epivm_core::prelude::*;
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use crate::polyhedra::{CellArray, PolyhedralFrame};
 
-/// Builds the polyhedral frame; faces are listed with outward orientation.
-pub fn polyhedral_frame(frame: &Frame) -> PolyhedralFrame {
+/// How each face of the mesh is written: `fan`, the model's triangulation (the face centroid
+/// as an extra point, one triangle per edge), or `polygon`, the mesh's polygon as it is. Written
+/// as a string in scenes (`faces: "polygon"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
+// The names in scenes, in the schema and in `Serialize` (the shown default).
+#[serde(rename_all = "lowercase")]
+pub enum FaceMode {
+    Fan,
+    Polygon,
+}
+
+/// The face `f` of the index as vertex indices, counter-clockwise from outside its cell.
+fn oriented_face(index: &MeshIndex, f: usize, reversed: bool) -> Vec<u32> {
+    let mut face = index.face_vertices(f).to_vec();
+    if reversed {
+        face.reverse();
+    }
+    face
+}
+
+/// The points and the cells' faces: the mesh's vertices and polygons, or (fan) the vertices,
+/// then one centroid per face of the index (point `vertices + f`), and the fan triangles.
+fn geometry(frame: &Frame, mode: FaceMode) -> (Vec<[f64; 3]>, Vec<Vec<Vec<u32>>>) {
     let index = frame.index;
     let x = frame.positions;
+    let mut points: Vec<[f64; 3]> = x.iter().map(|p| [p.x, p.y, p.z]).collect();
+    let vertices = u32::try_from(points.len()).expect("vertex count fits u32");
+    let mut scratch = Vec::with_capacity(8);
+    if mode == FaceMode::Fan {
+        for f in 0..index.face_count() {
+            index.face_points(f, x, &mut scratch);
+            let c = centroid(&scratch);
+            points.push([c.x, c.y, c.z]);
+        }
+    }
     let cells = (0..index.cell_count())
         .map(|c| {
-            index
-                .cell_faces(c)
-                .map(|(f, reversed)| {
-                    let mut face = index.face_vertices(f).to_vec();
-                    if reversed {
-                        face.reverse();
+            let mut faces = Vec::new();
+            for (f, reversed) in index.cell_faces(c) {
+                let face = oriented_face(index, f, reversed);
+                match mode {
+                    FaceMode::Polygon => faces.push(face),
+                    FaceMode::Fan => {
+                        let centre = vertices + u32::try_from(f).expect("face count fits u32");
+                        let n = face.len();
+                        faces.extend((0..n).map(|i| vec![centre, face[i], face[(i + 1) % n]]));
                     }
-                    face
-                })
-                .collect()
+                }
+            }
+            faces
         })
         .collect();
+    (points, cells)
+}
+
+/// Builds the polyhedral frame; faces are listed with outward orientation.
+pub fn polyhedral_frame(frame: &Frame, mode: FaceMode) -> PolyhedralFrame {
+    let index = frame.index;
+    let x = frame.positions;
+    let (points, cells) = geometry(frame, mode);
     let n = index.cell_count();
-    let mut points = Vec::with_capacity(8);
+    let mut scratch = Vec::with_capacity(8);
     let mut sheet_area = |kind| -> Vec<f64> {
         (0..n)
-            .map(|c| sheet_measure(index, x, c, kind, &mut points).map_or(0.0, |m| m.area))
+            .map(|c| sheet_measure(index, x, c, kind, &mut scratch).map_or(0.0, |m| m.area))
             .collect()
     };
     let (apical, basal) = (sheet_area(FaceKind::Apical), sheet_area(FaceKind::Basal));
@@ -86,7 +138,7 @@ pub fn polyhedral_frame(frame: &Frame) -> PolyhedralFrame {
         cell_data.push((name.clone(), array));
     }
     PolyhedralFrame {
-        points: x.iter().map(|p| [p.x, p.y, p.z]).collect(),
+        points,
         cells,
         cell_data,
         point_data: Vec::new(),

@@ -12,7 +12,7 @@ use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::frame::polyhedral_frame;
+use crate::frame::{polyhedral_frame, FaceMode};
 use crate::pvd::TimeSeries;
 use crate::vtk_legacy::{write_legacy, LegacyOptions};
 use crate::vtu::write_vtu;
@@ -34,6 +34,11 @@ pub struct VtkParams {
     /// XML .vtu frames with a .pvd, or legacy .vtk frames with a .vtk.series.
     #[serde(deserialize_with = "epivm_core::params::named")]
     format: VtkFormat,
+    /// Each face as the model's centroid fan ("fan": face centroids as extra points, every volume
+    /// VTK computes is epivm's) or as the mesh's polygon ("polygon": for rendering; VTK
+    /// triangulates non-planar polygons its own way, so its volumes differ from epivm's).
+    #[serde(deserialize_with = "epivm_core::params::named")]
+    faces: FaceMode,
     /// File name prefix.
     prefix: String,
     /// Legacy format only: ASCII instead of big-endian binary.
@@ -44,6 +49,7 @@ impl Default for VtkParams {
     fn default() -> Self {
         Self {
             format: VtkFormat::Vtu,
+            faces: FaceMode::Fan,
             prefix: "tissue".into(),
             ascii: false,
         }
@@ -96,7 +102,7 @@ impl Writer for VtkWriter {
         }
         let name = self.file_name(frame.step);
         let path = self.folder.join(&name);
-        let polyhedra = polyhedral_frame(frame);
+        let polyhedra = polyhedral_frame(frame, self.params.faces);
         match self.params.format {
             VtkFormat::Vtu => write_vtu(&path, &polyhedra).map_err(|e| io(&path, e))?,
             VtkFormat::Legacy => {

@@ -3,8 +3,8 @@
 //!
 //! Set `EPIVM_VTK_PYTHON` to a Python that has the `vtk` package (e.g.
 //! `python3 -m venv venv && venv/bin/pip install vtk`) and `EPIVM_PVPYTHON`
-//! to ParaView's `pvpython` (e.g. Debian's `paraview` package); without them
-//! those checks are skipped with a note and only the writing is exercised.
+//! to ParaView's `pvpython` (e.g. Debian's `paraview` package), or run
+//! `scripts/test.sh`; without them these tests are reported as ignored, with the reason.
 
 mod common;
 
@@ -67,13 +67,17 @@ fn check_vtu_layout(d: &Value) {
 }
 
 #[test]
+#[cfg_attr(
+    not(epivm_vtk),
+    ignore = "needs EPIVM_VTK_PYTHON, a Python with the vtk package (scripts/test.sh sets it up)"
+)]
 fn vtu_frame_is_read_exactly_by_vtk() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("frame.vtu");
     epivm_writers::write_vtu(&path, &frame().0).unwrap();
     let empty = dir.path().join("empty.vtu");
     epivm_writers::write_vtu(&empty, &PolyhedralFrame::default()).unwrap();
-    let Some(python) = vtk_python() else { return };
+    let python = vtk_python();
     let d = run_check(&python, &path);
     check_dataset(&d);
     check_vtu_layout(&d);
@@ -92,6 +96,10 @@ fn vtu_frame_is_read_exactly_by_vtk() {
 /// The orientation checks can fail: with its faces reversed (clockwise seen
 /// from outside) VTK sees the cube's normals inward and a negative volume.
 #[test]
+#[cfg_attr(
+    not(epivm_vtk),
+    ignore = "needs EPIVM_VTK_PYTHON, a Python with the vtk package (scripts/test.sh sets it up)"
+)]
 fn reversed_faces_are_seen_inward_by_vtk() {
     let (mut frame, _) = frame();
     frame.cells = vec![frame.cells[0].clone()];
@@ -100,7 +108,7 @@ fn reversed_faces_are_seen_inward_by_vtk() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("inside_out.vtu");
     epivm_writers::write_vtu(&path, &frame).unwrap();
-    let Some(python) = vtk_python() else { return };
+    let python = vtk_python();
     let cell = &run_check(&python, &path)["cells"][0];
     assert_eq!(cell["outward_faces"], 0, "{cell}");
     assert!(
@@ -140,10 +148,14 @@ fn write_collections(dir: &Path) -> (TimeSeries, TimeSeries) {
 const TIMES: [f64; 2] = [0.0, 0.25];
 
 #[test]
+#[cfg_attr(
+    not(epivm_vtk),
+    ignore = "needs EPIVM_VTK_PYTHON, a Python with the vtk package (scripts/test.sh sets it up)"
+)]
 fn collections_list_frames_that_vtk_reads() {
     let dir = tempfile::tempdir().unwrap();
     let (series, pvd) = write_collections(dir.path());
-    let Some(python) = vtk_python() else { return };
+    let python = vtk_python();
     for (file, ext) in [(series.path(), "vtk"), (pvd.path(), "vtu")] {
         let c = run_check(&python, file);
         let sets = c["datasets"].as_array().unwrap();
@@ -167,12 +179,14 @@ fn collections_list_frames_that_vtk_reads() {
 /// ParaView itself (its `pvpython`, from `EPIVM_PVPYTHON`) opens both
 /// collections with the reader its GUI would pick and sees every step.
 #[test]
+#[cfg_attr(
+    not(epivm_paraview),
+    ignore = "needs EPIVM_PVPYTHON, ParaView's pvpython (scripts/test.sh installs Debian's paraview)"
+)]
 fn paraview_opens_the_collections() {
     let dir = tempfile::tempdir().unwrap();
     let (series, pvd) = write_collections(dir.path());
-    let Some(pvpython) = program("EPIVM_PVPYTHON", "ParaView") else {
-        return;
-    };
+    let pvpython = program("EPIVM_PVPYTHON", "ParaView's pvpython");
     let (frame, _) = frame();
     let args = ["--force-offscreen-rendering"];
     for (file, reader) in [

@@ -1,7 +1,6 @@
 //! What the VTK round-trip tests share: the test frame, running
 //! `scripts/check_vtk.py`, and checking its summary of one dataset.
 
-use std::io::Write;
 use std::path::Path;
 use std::process::Command;
 
@@ -98,22 +97,19 @@ pub fn frame() -> (PolyhedralFrame, [f64; 3]) {
     (frame, [1.0, 1.5 * 3f64.sqrt(), 1.0])
 }
 
-/// The program named by the environment variable `var`, if set; otherwise
-/// a visible note that the checks needing `what` are skipped.
-pub fn program(var: &str, what: &str) -> Option<String> {
-    let program = std::env::var(var).ok().filter(|p| !p.is_empty());
-    if program.is_none() {
-        // Written to the stderr handle directly so the harness does not
-        // capture it: a skipped check should be visible.
-        let note = format!("note: {var} is not set; skipping the check with {what}\n");
-        let _ = std::io::stderr().write_all(note.as_bytes());
-    }
-    program
+/// The program named by the environment variable `var`. The tests calling this are ignored
+/// (with the reason) when `var` was unset at build time (`build.rs`); one run with `--ignored`
+/// regardless fails here, saying what is missing.
+pub fn program(var: &str, what: &str) -> String {
+    std::env::var(var)
+        .ok()
+        .filter(|p| !p.is_empty())
+        .unwrap_or_else(|| panic!("{var} is not set: this test needs {what}"))
 }
 
 /// A Python with the `vtk` package, from `EPIVM_VTK_PYTHON`.
-pub fn vtk_python() -> Option<String> {
-    program("EPIVM_VTK_PYTHON", "VTK")
+pub fn vtk_python() -> String {
+    program("EPIVM_VTK_PYTHON", "a Python with the vtk package")
 }
 
 /// Runs `program [args] scripts/SCRIPT FILE` (the workspace's `scripts/`) and parses its JSON.
