@@ -47,6 +47,8 @@ enum Command {
     Reproduce(commands::reproduce::ReproduceArgs),
     /// Run a parameter sweep (resumable, parallel) and write sweep.csv.
     Sweep(commands::sweep::SweepArgs),
+    /// Every field a scene may write (type, default, meaning); components' params: `plugins`.
+    SceneHelp(commands::scene_help::SceneHelpArgs),
 }
 
 /// Most worker threads accepted: far above any core count epivm runs on, far below the 10⁵ that
@@ -89,6 +91,7 @@ pub fn main() -> ExitCode {
         Command::Bench(args) => commands::bench::bench(args),
         Command::Reproduce(args) => commands::reproduce::reproduce(args),
         Command::Sweep(args) => commands::sweep::sweep(args),
+        Command::SceneHelp(args) => commands::scene_help::scene_help(args),
     };
     match result {
         Ok(code) => code,

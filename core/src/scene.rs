@@ -23,18 +23,24 @@ use crate::error::ConfigError;
 use crate::params::Params;
 pub use crate::stability::StabilitySpec;
 
+/// The schema of a component's `params` as `epivm scene-help` shows it: the plugin's own
+/// parameters (`epivm plugins`), written as a RON struct.
+type ParamsSchema = std::collections::BTreeMap<String, serde_json::Value>;
+
 fn empty_map() -> ron::Value {
     ron::Value::Map(ron::Map::new())
 }
 
 /// A named component and its parameters.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ComponentSpec {
     /// The registered plugin name.
     pub name: String,
-    /// The plugin's parameters as written (parsed by the plugin; absent: all defaults).
+    /// The plugin's parameters as written, a struct (absent: all defaults; `epivm plugins` lists
+    /// each plugin's).
     #[serde(default = "empty_map")]
+    #[schemars(with = "ParamsSchema")]
     pub params: ron::Value,
 }
 
@@ -46,7 +52,7 @@ impl ComponentSpec {
 }
 
 /// When a run stops.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct StoppingRule {
     /// Converged once the largest projected vertex force is below this.
@@ -68,13 +74,14 @@ impl Default for StoppingRule {
 }
 
 /// The solver and its stopping rule.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSpec {
     /// The registered solver name.
     pub name: String,
-    /// The solver's parameters as written.
+    /// The solver's parameters as written, a struct (absent: all defaults; `epivm plugins`).
     #[serde(default = "empty_map")]
+    #[schemars(with = "ParamsSchema")]
     pub params: ron::Value,
     /// When the run stops.
     #[serde(default)]
@@ -82,7 +89,7 @@ pub struct SolverSpec {
 }
 
 /// A writer and its cadence.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WriterSpec {
     /// The registered writer name.
@@ -90,13 +97,14 @@ pub struct WriterSpec {
     /// Write every `every` steps (0: only the first and the final state).
     #[serde(default)]
     pub every: usize,
-    /// The writer's parameters as written.
+    /// The writer's parameters as written, a struct (absent: all defaults; `epivm plugins`).
     #[serde(default = "empty_map")]
+    #[schemars(with = "ParamsSchema")]
     pub params: ron::Value,
 }
 
 /// A whole run.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
     /// The run's name (`summary.json`'s `scene`).
@@ -126,7 +134,8 @@ pub struct Scene {
     /// Output formats and cadences.
     #[serde(default)]
     pub writers: Vec<WriterSpec>,
-    /// Analyses of the final state (`crate::analysis`), run in this order after the solver.
+    /// Analyses of the final state, run in this order after the solver (not after a diverged
+    /// run).
     #[serde(default)]
     pub analyses: Vec<ComponentSpec>,
     /// Eigen-analysis of the final state (absent: none): shorthand for the `stability` analysis,

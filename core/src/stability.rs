@@ -150,7 +150,7 @@ pub fn lowest_modes(
 
 /// The parameters of the `stability` analysis; also the scene's `stability: Some((...))`
 /// shorthand for `analyses: [(name: "stability", params: (...))]`.
-#[derive(Clone, Debug, Deserialize, schemars::JsonSchema)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct StabilitySpec {
     /// Number of lowest eigenvalues.

@@ -15,5 +15,7 @@ pub mod plugins;
 /// `epivm reproduce fig2|fig3`: the paper's stretching and bending figures.
 pub mod reproduce;
 pub mod run;
+/// `epivm scene-help`: every scene field, from the scene types' schema.
+pub mod scene_help;
 pub mod sweep;
 pub mod theory;
