@@ -66,10 +66,21 @@ fn die_quietly_on_a_closed_pipe() {
     }
 }
 
+/// The arguments with `help ... --help` read as `... --help`: clap's `help` subcommand takes no
+/// flags, so `epivm help --help` was an error.
+fn arguments() -> Vec<std::ffi::OsString> {
+    let mut args: Vec<_> = std::env::args_os().collect();
+    let asks_help = args.iter().skip(2).any(|a| a == "--help" || a == "-h");
+    if args.get(1).is_some_and(|a| a == "help") && asks_help {
+        args.remove(1);
+    }
+    args
+}
+
 /// Runs the command line of the process (`std::env::args`) and returns its exit code.
 pub fn main() -> ExitCode {
     die_quietly_on_a_closed_pipe();
-    let cli = Cli::parse();
+    let cli = Cli::parse_from(arguments());
     if let Some(threads) = cli.threads {
         if threads == 0 || threads > MAX_THREADS {
             eprintln!("error: --threads: must be between 1 and {MAX_THREADS}, got {threads}");

@@ -151,9 +151,18 @@ fn default_output() -> PathBuf {
 impl Scene {
     /// Parses a scene; the error gives line and column.
     pub fn from_ron(text: &str, origin: &str) -> Result<Self, ConfigError> {
-        let scene: Scene = ron::Options::default()
-            .from_str(text)
-            .map_err(|e| ConfigError::new(origin, format!("malformed scene: {e}")))?;
+        let scene: Scene = ron::Options::default().from_str(text).map_err(|e| {
+            if let ron::Error::ExpectedDifferentStructName { found, .. } = &e.code {
+                if found == "Sweep" {
+                    return ConfigError::new(
+                        origin,
+                        "this is a sweep file (`Sweep(...)`), not a scene: run it with \
+                         `epivm sweep FILE`",
+                    );
+                }
+            }
+            ConfigError::new(origin, format!("malformed scene: {e}"))
+        })?;
         scene.check_stopping_rule()?;
         scene.check_stability()?;
         Ok(scene)

@@ -23,8 +23,9 @@ pub fn check(args: CheckArgs) -> Result<ExitCode, EpivmError> {
         .worst_residual(simulation.positions())
         .map(|r| {
             format!(
-                ", initial {} residual {:.1e}, removed before the first step",
-                r.constraint, r.residual
+                "; the generated state is {:.1e} off `{}` (its largest residual), which `run` \
+                 projects away before the first step",
+                r.residual, r.constraint
             )
         })
         .unwrap_or_default();

@@ -222,11 +222,30 @@ pub fn report_with(
     ]
 }
 
+/// `value` to 10 significant digits, written as a reader expects it: `1`, `0.4807498568`,
+/// `109.2963864`, and in exponent form only outside [1e-4, 1e9): `1.5e-5`. Parsing the text
+/// gives `value` to 5e-10 relative.
+pub fn readable(value: f64) -> String {
+    if !value.is_finite() {
+        return value.to_string();
+    }
+    let rounded: f64 = format!("{value:.9e}").parse().unwrap_or(value);
+    let magnitude = rounded.abs();
+    if rounded == 0.0 || (1e-4..1e9).contains(&magnitude) {
+        format!("{rounded}")
+    } else {
+        format!("{rounded:e}")
+    }
+}
+
 /// Fixed-width text rendering of a theory table, one row per line.
 pub fn format_report(lines: &[TheoryLine]) -> String {
     lines
         .iter()
-        .map(|l| format!("{:<20} {:>16.9e}  {}\n", l.key, l.value, l.description))
+        .map(|l| {
+            let value = readable(l.value);
+            format!("{:<20} {value:>16}  {}\n", l.key, l.description)
+        })
         .collect()
 }
 
@@ -234,6 +253,28 @@ pub fn format_report(lines: &[TheoryLine]) -> String {
 mod tests {
     use super::super::assert_rel;
     use super::*;
+
+    /// Regression (issue 16): `theory` printed `1.000000000e0`.
+    #[test]
+    fn readable_numbers_are_plain_and_round_trip() {
+        assert_eq!(readable(1.0), "1");
+        assert_eq!(readable(0.0), "0");
+        assert_eq!(readable(-3.5), "-3.5");
+        assert_eq!(readable(0.4807498568123), "0.4807498568");
+        assert_eq!(readable(154.0), "154");
+        assert_eq!(readable(1.5e-5), "1.5e-5");
+        assert_eq!(readable(2.5e12), "2.5e12");
+        for v in [
+            std::f64::consts::PI,
+            -1.0 / 3.0,
+            6.02e23,
+            1e-300,
+            123456.789,
+        ] {
+            let back: f64 = readable(v).parse().unwrap();
+            assert!(((back - v) / v).abs() <= 5e-10, "{v}: {}", readable(v));
+        }
+    }
 
     fn value(lines: &[TheoryLine], key: &str) -> f64 {
         lines
