@@ -132,3 +132,54 @@ fn plate_uniaxial_reports_its_strains() {
         );
     }
 }
+
+/// A second `run` into a folder holding a run is refused naming `--force` (exit 2), and leaves
+/// the folder as it was; with `--force` it replaces the old run's files, keeping other files.
+#[test]
+fn rerun_into_a_folder_holding_a_run_is_refused_unless_forced() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = plate_scene(
+        "nx: 2, ny: 2",
+        "(name: \"lbfgs\", stop: (max_force: 1e-6, max_steps: 30))",
+        "(name: \"vtk\", every: 10)",
+    );
+    let path = write_scene(dir.path(), "scene.ron", &scene);
+    let out_dir = dir.path().join("out");
+    let args = |force: bool| {
+        let mut a = vec![
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ];
+        a.push("--quiet");
+        if force {
+            a.push("--force");
+        }
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    let run_with = |force| {
+        let a = args(force);
+        run(&a.iter().map(String::as_str).collect::<Vec<_>>())
+    };
+    assert!(run_with(false).status.success());
+    let stale = out_dir.join("tissue_9999999.vtu");
+    std::fs::write(&stale, "stale frame").unwrap();
+    std::fs::write(out_dir.join("notes.txt"), "mine").unwrap();
+    let out = run_with(false);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("already holds a run") && err.contains("--force"),
+        "{err}"
+    );
+    assert!(stale.exists(), "a refused run deleted files");
+    let out = run_with(true);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!stale.exists(), "--force kept a stale frame");
+    assert!(
+        out_dir.join("notes.txt").exists(),
+        "--force deleted a file no run writes"
+    );
+    assert!(out_dir.join("summary.json").exists());
+}

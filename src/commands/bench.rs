@@ -1,7 +1,8 @@
 //! `epivm bench kernels|relax|reindex [--quick] [--out DIR]`: the kernel benchmark (see
 //! [`super::bench_kernels`]) and the relaxation benchmark (every solver to several force
 //! tolerances; see [`super::bench_relax`]), with the helpers both share.
-//! Both print a table and write CSV (and the relaxation a PNG) under `--out` (`docs/bench`).
+//! Both print a table and write CSV (and the relaxation a PNG) under `--out` (`docs/bench`, the
+//! committed measurements; `output/bench_quick` with `--quick`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -31,9 +32,10 @@ pub struct BenchOptions {
     /// Smaller problems and fewer repetitions (a smoke test, not a measurement).
     #[arg(long)]
     pub quick: bool,
-    /// Folder for the CSV and PNG files.
-    #[arg(long, default_value = "docs/bench")]
-    pub out: PathBuf,
+    /// Folder for the CSV and PNG files (default: docs/bench, the committed measurements; with
+    /// --quick, output/bench_quick, so a smoke test never overwrites them).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// relax: cap on each run's wall time (Euler's runs are the ones that hit it).
     #[arg(long, default_value_t = 600.0)]
     pub max_seconds: f64,
@@ -43,6 +45,20 @@ pub struct BenchOptions {
     /// relax: also time L-BFGS to 1e-6 on (5,0), (8,0), (12,0), (16,0), (23,0).
     #[arg(long)]
     pub scaling: bool,
+}
+
+impl BenchOptions {
+    /// The output folder: `--out`, else `docs/bench` for a measurement and
+    /// `output/bench_quick` for a `--quick` smoke test.
+    pub fn out(&self) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| {
+            PathBuf::from(if self.quick {
+                "output/bench_quick"
+            } else {
+                "docs/bench"
+            })
+        })
+    }
 }
 
 pub fn bench(args: BenchArgs) -> Result<ExitCode, EpivmError> {
@@ -107,5 +123,28 @@ mod tests {
             .map(|&x: &f64| (x, 3.0 * x.powf(1.25)))
             .collect();
         assert!((log_slope(&points) - 1.25).abs() < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression (issue 16): `bench kernels --quick` overwrote the committed docs/bench/kernels.csv.
+    #[test]
+    fn quick_runs_write_elsewhere_than_the_committed_measurements() {
+        let options = |quick, out: Option<&str>| BenchOptions {
+            quick,
+            out: out.map(PathBuf::from),
+            max_seconds: 600.0,
+            large: false,
+            scaling: false,
+        };
+        assert_eq!(options(false, None).out(), PathBuf::from("docs/bench"));
+        assert_eq!(
+            options(true, None).out(),
+            PathBuf::from("output/bench_quick")
+        );
+        assert_eq!(options(true, Some("x")).out(), PathBuf::from("x"));
     }
 }

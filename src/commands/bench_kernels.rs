@@ -163,7 +163,7 @@ pub fn kernels(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
         "load average before/after: {load:.2} / {:.2}",
         load_average()
     );
-    let path = write_csv(&options.out, "kernels.csv", &csv)?;
+    let path = write_csv(&options.out(), "kernels.csv", &csv)?;
     println!("-> {}", path.display());
     Ok(ExitCode::SUCCESS)
 }

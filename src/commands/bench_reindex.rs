@@ -103,7 +103,7 @@ pub fn reindex(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
         );
         lines.push(format!("{solver},{h},{step:.6e},{reindex:.6e},{index:.6e},{setup:.6e},{restore:.6e},{reset:.6e},{ratio:.4}"));
     }
-    let path = write_csv(&options.out, "reindex.csv", &lines)?;
+    let path = write_csv(&options.out(), "reindex.csv", &lines)?;
     println!("wrote {}", path.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -280,11 +280,11 @@ pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
             "lbfgs relaxation to 1e-6: wall time grows like cells^{:.2}",
             log_slope(&points)
         );
-        write_csv(&options.out, "relax_scaling.csv", &lines)?;
+        write_csv(&options.out(), "relax_scaling.csv", &lines)?;
     }
     let after = super::bench::load_average();
     println!("load average before/after: {load:.2} / {after:.2}");
-    let path = write_csv(&options.out, "relax.csv", &csv)?;
+    let path = write_csv(&options.out(), "relax.csv", &csv)?;
     let chart = Chart {
         x_scale: Scale::Log,
         y_scale: Scale::Log,
@@ -294,7 +294,7 @@ pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
             "relative energy error vs L-BFGS at 1e-10",
         )
     };
-    let png = options.out.join("relax.png");
+    let png = options.out().join("relax.png");
     plot::write_png(&png, &chart, &series)?;
     println!("-> {}, {}", path.display(), png.display());
     Ok(ExitCode::SUCCESS)

@@ -15,6 +15,8 @@ pub mod plugins;
 /// `epivm reproduce fig2|fig3`: the paper's stretching and bending figures.
 pub mod reproduce;
 pub mod run;
+/// The output folder of a fresh run: refused when it holds a run, cleared with `--force`.
+pub mod run_folder;
 /// `epivm scene-help`: every scene field, from the scene types' schema.
 pub mod scene_help;
 pub mod sweep;

@@ -18,6 +18,28 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Delete the run files of an earlier run in the output folder first (without it, a folder
+    /// holding a run is refused).
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Resolution of the progress bar.
+const PROGRESS_UNITS: u64 = 1000;
+
+/// Progress toward the target force on a log scale, in [0, PROGRESS_UNITS]: 0 at the first
+/// reported force, full at the target (a run's force falls roughly exponentially, so this is
+/// what an ETA can extrapolate; the step count toward `max_steps` is not: most runs converge
+/// long before it).
+fn force_progress(start: f64, force: f64, target: f64) -> u64 {
+    if !(force.is_finite() && force > 0.0) || force <= target {
+        return if force <= target { PROGRESS_UNITS } else { 0 };
+    }
+    if start <= target {
+        return PROGRESS_UNITS;
+    }
+    let fraction = (start / force).ln() / (start / target).ln();
+    (fraction.clamp(0.0, 1.0) * PROGRESS_UNITS as f64) as u64
 }
 
 /// `  events: t1 3, t1_refused 1` (empty without events), for the progress bar.
@@ -33,23 +55,32 @@ pub fn run(args: RunArgs) -> Result<ExitCode, EpivmError> {
     let scene = Scene::from_file(&args.scene)?;
     let output = args.out.clone().unwrap_or_else(|| scene.output.clone());
     let mut simulation = Simulation::build(scene)?;
+    super::run_folder::prepare_output(&output, args.force)?;
+    let stop = simulation.scene.solver.stop.clone();
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
-        ProgressBar::new(simulation.scene.solver.stop.max_steps as u64)
+        ProgressBar::new(PROGRESS_UNITS)
     };
     bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} steps  {msg}")
-            .expect("valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {percent:>3}% of log(force/target), ETA {eta}  {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
     );
+    let mut first_force = None;
     let outcome = simulation.run(&output, |p| {
         if p.step % 10 == 0 {
-            bar.set_position(p.step as u64);
+            let start = *first_force.get_or_insert(p.max_force);
+            bar.set_position(force_progress(start, p.max_force, stop.max_force));
             bar.set_message(format!(
-                "E = {:.10}  max force = {:.3e}  dt = {:.2e}{}",
-                p.energy,
+                "step {}/{}  max force = {:.3e} -> {:.0e}  E = {:.10}  dt = {:.2e}{}",
+                p.step,
+                stop.max_steps,
                 p.max_force,
+                stop.max_force,
+                p.energy,
                 p.dt,
                 events_text(&p.events)
             ));
@@ -88,4 +119,23 @@ pub fn run(args: RunArgs) -> Result<ExitCode, EpivmError> {
         return Ok(ExitCode::from(3));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn progress_is_logarithmic_in_the_force() {
+        assert_eq!(force_progress(1.0, 1.0, 1e-6), 0);
+        assert_eq!(force_progress(1.0, 1e-3, 1e-6), PROGRESS_UNITS / 2);
+        assert_eq!(force_progress(1.0, 1e-6, 1e-6), PROGRESS_UNITS);
+        assert_eq!(force_progress(1.0, 1e-9, 1e-6), PROGRESS_UNITS);
+        assert_eq!(
+            force_progress(1.0, 10.0, 1e-6),
+            0,
+            "a rising force shows no progress"
+        );
+        assert_eq!(force_progress(1.0, f64::NAN, 1e-6), 0);
+    }
 }
