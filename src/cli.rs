@@ -24,7 +24,8 @@ use crate::commands;
     about = "Three-dimensional vertex model of epithelia"
 )]
 struct Cli {
-    /// Worker threads (default: all cores; results do not depend on it).
+    /// Worker threads of run, sweep, reproduce and bench (default: all cores; results do not
+    /// depend on it). plugins, theory and scene-help compute nothing in parallel: no effect there.
     #[arg(long, global = true)]
     threads: Option<usize>,
     #[command(subcommand)]

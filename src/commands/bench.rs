@@ -124,11 +124,6 @@ mod tests {
             .collect();
         assert!((log_slope(&points) - 1.25).abs() < 1e-12);
     }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
 
     /// Regression (issue 16): `bench kernels --quick` overwrote the committed docs/bench/kernels.csv.
     #[test]
