@@ -24,7 +24,8 @@ use crate::commands;
     about = "Three-dimensional vertex model of epithelia"
 )]
 struct Cli {
-    /// Worker threads (default: all cores; results do not depend on it).
+    /// Worker threads of run, sweep, reproduce and bench (default: all cores; results do not
+    /// depend on it). plugins, theory and scene-help compute nothing in parallel: no effect there.
     #[arg(long, global = true)]
     threads: Option<usize>,
     #[command(subcommand)]
@@ -47,6 +48,8 @@ enum Command {
     Reproduce(commands::reproduce::ReproduceArgs),
     /// Run a parameter sweep (resumable, parallel) and write sweep.csv.
     Sweep(commands::sweep::SweepArgs),
+    /// Every field a scene may write (type, default, meaning); components' params: `plugins`.
+    SceneHelp(commands::scene_help::SceneHelpArgs),
 }
 
 /// Most worker threads accepted: far above any core count epivm runs on, far below the 10⁵ that
@@ -64,10 +67,21 @@ fn die_quietly_on_a_closed_pipe() {
     }
 }
 
+/// The arguments with `help ... --help` read as `... --help`: clap's `help` subcommand takes no
+/// flags, so `epivm help --help` was an error.
+fn arguments() -> Vec<std::ffi::OsString> {
+    let mut args: Vec<_> = std::env::args_os().collect();
+    let asks_help = args.iter().skip(2).any(|a| a == "--help" || a == "-h");
+    if args.get(1).is_some_and(|a| a == "help") && asks_help {
+        args.remove(1);
+    }
+    args
+}
+
 /// Runs the command line of the process (`std::env::args`) and returns its exit code.
 pub fn main() -> ExitCode {
     die_quietly_on_a_closed_pipe();
-    let cli = Cli::parse();
+    let cli = Cli::parse_from(arguments());
     if let Some(threads) = cli.threads {
         if threads == 0 || threads > MAX_THREADS {
             eprintln!("error: --threads: must be between 1 and {MAX_THREADS}, got {threads}");
@@ -89,6 +103,7 @@ pub fn main() -> ExitCode {
         Command::Bench(args) => commands::bench::bench(args),
         Command::Reproduce(args) => commands::reproduce::reproduce(args),
         Command::Sweep(args) => commands::sweep::sweep(args),
+        Command::SceneHelp(args) => commands::scene_help::scene_help(args),
     };
     match result {
         Ok(code) => code,
