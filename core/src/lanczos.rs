@@ -1,6 +1,15 @@
 //! The lowest eigenpairs of a symmetric operator on vertex fields, by Lanczos iteration with
-//! full reorthogonalisation.
+//! full reorthogonalisation, explicit restarts and locking.
 //!
+//! One Krylov sequence sees each eigenspace through the start vector's component in it, i.e.
+//! once: a d-fold eigenvalue shows up as one Ritz value (round-off may bring a second copy in
+//! late, or not). So the lowest N are found by runs: each run locks the Ritz pairs it
+//! converged, the next run starts in the complement of everything locked and finds the copies
+//! (and the levels) missed so far. The lowest N are complete once a run's lowest converged
+//! Ritz value, which bounds the rest of the spectrum from above and is an eigenvalue of it, is
+//! not below the N-th lowest locked value: nothing below it is left outside the locked set.
+//!
+//! Within a run:
 //! The Krylov basis is kept and every new vector is orthogonalised twice against it (classical
 //! Gram–Schmidt, twice is enough) and against the `deflate` fields, so no spurious copies of
 //! converged eigenvalues appear. The Ritz values of the tridiagonal matrix T_m are checked at
@@ -81,15 +90,89 @@ fn orthogonalise(w: &mut [V3], basis: &[Vec<V3>]) {
     }
 }
 
-/// The lowest eigenpairs of `apply` restricted to the range of `restrict` minus `deflate`.
+/// The lowest eigenpairs of `apply` restricted to the range of `restrict` minus `deflate`,
+/// degenerate eigenvalues with their multiplicity (see the module doc).
 ///
 /// `restrict` maps a field into the space the operator acts on (e.g. the tangent projector;
 /// identity if the whole space); `deflate` are orthonormal fields of that space to exclude
-/// (e.g. rigid-body modes); `apply` must be symmetric on the space.
+/// (e.g. rigid-body modes); `apply` must be symmetric on the space. `options.max_iterations`
+/// bounds each run; `iterations` counts the Lanczos vectors of all runs.
 pub fn lowest_eigenpairs(
     vertices: usize,
     mut apply: impl FnMut(&[V3]) -> Vec<V3>,
     restrict: impl Fn(&mut [V3]),
+    deflate: &[Vec<V3>],
+    options: &LanczosOptions,
+) -> Eigenpairs {
+    let count = options.count.max(1);
+    let mut excluded: Vec<Vec<V3>> = deflate.to_vec();
+    // Locked pairs: (value, vector, residual).
+    let mut locked: Vec<(f64, Vec<V3>, f64)> = Vec::new();
+    let (mut iterations, mut scale, mut complete) = (0, 0.0f64, false);
+    // Each run locks at least one pair or ends the search; the dimension bounds the runs.
+    for run in 0..(3 * vertices + 1) {
+        let wanted = count.saturating_sub(locked.len()).max(1);
+        let run_options = LanczosOptions {
+            count: wanted,
+            seed: options.seed.wrapping_add(run as u64),
+            ..options.clone()
+        };
+        let found = krylov_run(vertices, &mut apply, &restrict, &excluded, &run_options);
+        iterations += found.iterations;
+        scale = scale.max(found.scale);
+        let bound = options.tolerance * scale.max(f64::MIN_POSITIVE);
+        let Some(&lowest) = found.values.first() else {
+            // The complement is empty: everything there is, is locked.
+            complete = true;
+            break;
+        };
+        if found.residuals[0] > bound {
+            break; // not even the lowest converged within max_iterations
+        }
+        if locked.len() >= count {
+            let mut values: Vec<f64> = locked.iter().map(|p| p.0).collect();
+            values.sort_by(f64::total_cmp);
+            if lowest >= values[count - 1] - bound {
+                complete = true;
+                break;
+            }
+        }
+        for ((value, vector), residual) in found
+            .values
+            .into_iter()
+            .zip(found.vectors)
+            .zip(found.residuals)
+            .filter(|(_, r)| *r <= bound)
+        {
+            let mut unit = vector;
+            restrict(&mut unit);
+            orthogonalise(&mut unit, &excluded);
+            normalize(&mut unit);
+            excluded.push(unit.clone());
+            locked.push((value, unit, residual));
+        }
+    }
+    locked.sort_by(|a, b| a.0.total_cmp(&b.0));
+    locked.truncate(count);
+    let mut pairs = Eigenpairs {
+        scale,
+        iterations,
+        converged: complete && locked.len() == count,
+        ..Default::default()
+    };
+    for (value, vector, residual) in locked {
+        pairs.values.push(value);
+        pairs.vectors.push(vector);
+        pairs.residuals.push(residual);
+    }
+    pairs
+}
+
+/// One Lanczos run from a seeded start vector in the complement of `deflate`.
+fn krylov_run(
+    vertices: usize,
+    apply: &mut impl FnMut(&[V3]) -> Vec<V3>,
+    restrict: &impl Fn(&mut [V3]),
     deflate: &[Vec<V3>],
     options: &LanczosOptions,
 ) -> Eigenpairs {
@@ -191,9 +274,10 @@ mod tests {
     }
 
     #[test]
-    fn finds_the_lowest_eigenvalues_of_a_dirichlet_chain() {
-        // Eigenvalues of the Dirichlet Laplacian: 2 − 2cos(kπ/(n+1)), each three-fold (x, y, z);
-        // Lanczos from one start vector sees each eigenspace once.
+    fn finds_the_lowest_eigenvalues_of_a_dirichlet_chain_with_their_multiplicity() {
+        // Eigenvalues of the Dirichlet Laplacian: 2 − 2cos(kπ/(n+1)), each three-fold (x, y, z).
+        // One Krylov sequence sees each eigenspace once; the lowest 7 are k = 1, 1, 1, 2, 2, 2, 3
+        // (the old single-run Lanczos listed k = 1, 2, 3, …).
         let n = 60;
         let shift = -0.01;
         let pairs = lowest_eigenpairs(
@@ -202,7 +286,7 @@ mod tests {
             |_| {},
             &[],
             &LanczosOptions {
-                count: 3,
+                count: 7,
                 tolerance: 1e-10,
                 ..Default::default()
             },
@@ -210,16 +294,21 @@ mod tests {
         assert!(pairs.converged, "{pairs:?}");
         let exact =
             |k: f64| 2.0 - 2.0 * (k * std::f64::consts::PI / (n as f64 + 1.0)).cos() + shift;
-        for (k, value) in pairs.values.iter().enumerate() {
-            assert!((value - exact(k as f64 + 1.0)).abs() < 1e-9, "{k}: {value}");
+        let levels = [1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 3.0];
+        assert_eq!(pairs.values.len(), levels.len());
+        for (k, (value, level)) in pairs.values.iter().zip(levels).enumerate() {
+            assert!((value - exact(level)).abs() < 1e-9, "{k}: {value}");
         }
         assert!(
             pairs.values[0] < 0.0,
             "the shift makes the lowest mode negative"
         );
-        // Eigenvectors: unit, and A y = θ y.
-        for (value, y) in pairs.values.iter().zip(&pairs.vectors) {
+        // Eigenvectors: unit, mutually orthogonal, and A y = θ y.
+        for (i, (value, y)) in pairs.values.iter().zip(&pairs.vectors).enumerate() {
             assert!((dot(y, y) - 1.0).abs() < 1e-10);
+            for z in &pairs.vectors[..i] {
+                assert!(dot(y, z).abs() < 1e-8);
+            }
             let ay = chain(y, shift);
             let r: f64 = ay
                 .iter()
@@ -254,7 +343,12 @@ mod tests {
             "{:?}",
             pairs.values
         );
-        // The space has n − 1 dimensions: an invariant subspace is reached at the latest there.
-        assert!(pairs.converged && pairs.iterations < n);
+        // The space has n − 1 dimensions: each run reaches an invariant subspace at the latest
+        // there; one run finds the three (simple) values, a second confirms nothing is below.
+        assert!(
+            pairs.converged && pairs.iterations < 2 * n,
+            "{}",
+            pairs.iterations
+        );
     }
 }
