@@ -58,6 +58,8 @@ pub mod simulation;
 pub mod solver;
 /// Stability of equilibria: lowest eigenvalues of the constrained Hessian.
 pub mod stability;
+/// The paper's stopping rule: the largest face-area change over a window.
+pub mod stopping;
 /// `summary.json`.
 pub mod summary;
 /// Forces and constraints assembled on one mesh.

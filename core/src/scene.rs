@@ -22,6 +22,7 @@ use serde::Deserialize;
 use crate::error::ConfigError;
 use crate::params::Params;
 pub use crate::stability::StabilitySpec;
+pub use crate::stopping::AreaChangeRule;
 
 fn empty_map() -> ron::Value {
     ron::Value::Map(ron::Map::new())
@@ -55,6 +56,11 @@ pub struct StoppingRule {
     pub energy_change: Option<f64>,
     /// Give up (not converged) after this many steps.
     pub max_steps: usize,
+    /// Or converged once no face area changed by more than a cutoff over a window (the paper's
+    /// rule; disabled when absent).
+    pub area_change: Option<AreaChangeRule>,
+    /// Give up (not converged) once the simulated time reaches this (disabled when absent).
+    pub max_time: Option<f64>,
 }
 
 impl Default for StoppingRule {
@@ -63,6 +69,8 @@ impl Default for StoppingRule {
             max_force: 1e-6,
             energy_change: None,
             max_steps: 100_000,
+            area_change: None,
+            max_time: None,
         }
     }
 }
@@ -182,6 +190,17 @@ impl Scene {
                 "solver.stop.max_force",
                 format!("must be a positive number, got {}", stop.max_force),
             ));
+        }
+        if let Some(rule) = &stop.area_change {
+            rule.validate()?;
+        }
+        if let Some(t) = stop.max_time {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(ConfigError::new(
+                    "solver.stop.max_time",
+                    format!("must be a positive number, got {t}"),
+                ));
+            }
         }
         if let Some(de) = stop.energy_change {
             if !(de.is_finite() && de > 0.0) {

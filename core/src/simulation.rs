@@ -22,6 +22,7 @@ use crate::registry::{self, Registered};
 use crate::scene::{ComponentSpec, Scene, StoppingRule};
 use crate::solver::{Solver, SolverState, StepReport};
 use crate::stability::StabilityAnalysis;
+use crate::stopping::AreaWatch;
 use crate::summary::Summary;
 use crate::system::System;
 use crate::writer::{Frame, Writer};
@@ -63,6 +64,8 @@ pub struct Simulation {
     writers: Vec<ScheduledWriter>,
     analyses: Vec<Box<dyn Analysis>>,
     stop: StoppingRule,
+    /// The face areas of the area-change rule's window (when the scene asks for it).
+    area_watch: Option<AreaWatch>,
     /// Population changes between steps: re-index, re-set-up, solver reset, events.
     lifecycle: Lifecycle,
     /// Cell arrays for the final frame from the analyses (e.g. the stability modes).
@@ -171,6 +174,7 @@ impl Simulation {
             modifiers,
             writers,
             analyses,
+            area_watch: stop.area_change.clone().map(AreaWatch::new),
             stop,
             lifecycle,
             analysis_cell_data: Vec::new(),
@@ -256,6 +260,13 @@ impl Simulation {
         summary.diagnosis = diagnosis.as_ref().map(|d| d.to_string());
         let observables = self.system.observables(&self.state.positions);
         summary.observables.extend(observables);
+        if let Some(watch) = &self.area_watch {
+            let o = &mut summary.observables;
+            o.insert("area_windows".into(), watch.windows.into());
+            if let Some(change) = watch.last_change {
+                o.insert("max_area_change".into(), change.into());
+            }
+        }
         summary.observables.extend(analysed);
         let context = StepContext {
             step: self.state.step,
@@ -278,8 +289,18 @@ impl Simulation {
     ) -> Result<(), RunError> {
         self.system.restore(&mut self.state.positions, 0)?;
         *last = self.solver.initialize(&mut self.system, &mut self.state)?;
+        if let Some(watch) = &mut self.area_watch {
+            // Opens the first window at the start when `start_time` is 0.
+            let (index, x) = (&self.system.index, &self.state.positions);
+            watch.converged(index, x, self.state.step, self.state.time);
+        }
         self.write_frame(false)?;
-        while !*converged && self.state.step < self.stop.max_steps {
+        let max_time = self.stop.max_time;
+        let before_max_time = |time: f64| max_time.is_none_or(|t| time < t * (1.0 - 1e-12));
+        while !*converged
+            && self.state.step < self.stop.max_steps
+            && before_max_time(self.state.time)
+        {
             let previous_energy = last.energy;
             *last = self.solver.step(&mut self.system, &mut self.state)?;
             self.state.step += 1;
@@ -323,13 +344,24 @@ impl Simulation {
             });
             let (step, time) = (self.state.step, self.state.time);
             let pending = self.modifiers.iter().any(|m| m.pending(step, time));
+            let areas_settled = match &mut self.area_watch {
+                Some(watch) if changed.is_some() => {
+                    watch.restart();
+                    false
+                }
+                Some(watch) => {
+                    watch.converged(&self.system.index, &self.state.positions, step, time)
+                }
+                None => false,
+            };
             *converged = !pending
                 && (last.max_force < self.stop.max_force
                     || changed.is_none()
                         && self
                             .stop
                             .energy_change
-                            .is_some_and(|de| (last.energy - previous_energy).abs() < de));
+                            .is_some_and(|de| (last.energy - previous_energy).abs() < de)
+                    || areas_settled);
             if !*converged && self.writers.iter().any(|w| w.every > 0) {
                 self.population_from_state();
                 self.write_frame(false)?;

@@ -29,6 +29,7 @@ pub fn shell(h: i64, k: i64) -> Population {
         gamma_apical: 1.0,
         gamma_basal: 1.0,
         gamma_lateral: 1.0,
+        start_radius: Default::default(),
     }
     .generate(0)
     .unwrap()

@@ -90,6 +90,7 @@ fn a_closed_shell_is_not_a_plate() {
         gamma_apical: 1.0,
         gamma_basal: 1.0,
         gamma_lateral: 1.0,
+        start_radius: Default::default(),
     };
     let population = shell.generate(0).unwrap();
     let index = MeshIndex::build(&population.mesh);

@@ -93,6 +93,7 @@ mod tests {
             gamma_apical: 1.1,
             gamma_basal: 1.1,
             gamma_lateral: 1.0,
+            start_radius: Default::default(),
         };
         let mut population = shell.generate(0).unwrap();
         let mut modifier = DefectPatterning {

@@ -207,6 +207,7 @@ mod tests {
             gamma_apical: 1.0,
             gamma_basal: 1.0,
             gamma_lateral: 1.0,
+            start_radius: Default::default(),
         };
         let population = shell.generate(0).unwrap();
         let index = MeshIndex::build(&population.mesh);
@@ -241,6 +242,7 @@ mod tests {
             gamma_apical: 1.0,
             gamma_basal: 1.0,
             gamma_lateral: 1.0,
+            start_radius: Default::default(),
         };
         let population = shell.generate(0).unwrap();
         let index = MeshIndex::build(&population.mesh);

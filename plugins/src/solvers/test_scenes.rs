@@ -47,6 +47,7 @@ fn build(scene: Scene) -> (System, Vec<Vector3<f64>>) {
             gamma_apical: 1.0,
             gamma_basal: 1.0,
             gamma_lateral: 1.0,
+            start_radius: Default::default(),
         }
         .generate(0),
     }

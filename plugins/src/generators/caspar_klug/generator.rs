@@ -5,6 +5,11 @@
 //! reference height h_min(Γa+Γb) of a flat sheet. R_a is chosen so the shell's volume is one per
 //! cell, (4π/3)(R_b³ − R_a³) = N, so every cell starts near V = 1; the volume constraint makes
 //! each exactly 1 before the first step.
+//!
+//! `start_radius: "organoid_chaste"` starts instead where the paper's reference implementation
+//! does (OrganoidChaste's `MinimizeIcosahedralSphere`): height h = (2/√3)^{1/3}((Γa+Γb)/Γl)^{2/3}
+//! and inner radius √(N/(π h))/2, a shell whose volume is not N (about 1.6 N for (12, 0) at
+//! Γ = 1); the volume constraint's first projection then moves the sheets to V = 1.
 
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
@@ -74,6 +79,22 @@ pub struct CasparKlug {
     /// Lateral tension Gamma_l.
     #[serde(default = "one")]
     pub gamma_lateral: f64,
+    /// Where the sheets start: "unit_volume" (radii for V = 1 per cell) or "organoid_chaste"
+    /// (the paper's app: inner radius √(N/(π h))/2).
+    #[serde(default, deserialize_with = "epivm_core::params::named")]
+    pub start_radius: StartRadius,
+}
+
+/// The starting radii of a Caspar–Klug shell.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+// Variants without doc comments: schemars then lists the names as a plain string enum.
+pub enum StartRadius {
+    // (4π/3)(R_b³ − R_a³) = N with R_b − R_a = h_min.
+    #[default]
+    UnitVolume,
+    // OrganoidChaste: R_a = √(N/(π h))/2, h = (2/√3)^{1/3}((Γa+Γb)/Γl)^{2/3}.
+    OrganoidChaste,
 }
 
 fn one() -> f64 {
@@ -88,6 +109,12 @@ impl CasparKlug {
 
     /// Inner (apical) and outer (basal) radii for `cells` cells.
     pub fn radii(&self, cells: usize) -> (f64, f64) {
+        if self.start_radius == StartRadius::OrganoidChaste {
+            let g = (self.gamma_apical + self.gamma_basal) / self.gamma_lateral;
+            let height = (2.0 / 3f64.sqrt()).cbrt() * g.powf(2.0 / 3.0);
+            let inner = (cells as f64 / (std::f64::consts::PI * height)).sqrt() / 2.0;
+            return (inner, inner + height);
+        }
         let height = h_min((self.gamma_apical + self.gamma_basal) / self.gamma_lateral);
         // 3R²h + 3Rh² + h³ = 3N/(4π), the positive root in R.
         let rhs = 3.0 * cells as f64 / (4.0 * std::f64::consts::PI) - height.powi(3);
@@ -149,6 +176,7 @@ mod tests {
             gamma_apical: 1.0,
             gamma_basal: 1.0,
             gamma_lateral: 1.0,
+            start_radius: Default::default(),
         }
     }
 
