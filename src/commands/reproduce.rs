@@ -1,4 +1,5 @@
-//! `epivm reproduce fig2|fig3|fig4|table-s1|fig5 [--quick] [--out DIR] [--jobs N]`: run a figure's
+//! `epivm reproduce fig2|fig3|fig4|table-s1|fig5 [--quick] [--out DIR] [--jobs N]` (fig5 also
+//! `--protocol relaxed|paper|all --t1 off|on|both --gammas G,.. --max-h H`): run a figure's
 //! sweep, then write `<out>/NAME.csv`, the PNG panels and a table of measured against theory values.
 
 use std::path::PathBuf;
@@ -6,6 +7,8 @@ use std::process::ExitCode;
 
 use epivm_core::error::{ConfigError, EpivmError};
 
+use crate::reproduce::fig5::Fig5Options;
+use crate::reproduce::fig5_protocol::Protocol;
 use crate::reproduce::{fig2, fig3, fig4, fig5, table_s1, Options};
 
 /// The figures `reproduce` knows.
@@ -40,6 +43,84 @@ pub struct ReproduceArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// fig5: how the faceting and stability shells are relaxed: `relaxed` (L-BFGS to 1e-7),
+    /// `paper` (the paper's staged Euler with its area-change stopping rule) or `all` (both).
+    #[arg(long, value_enum, default_value = "relaxed")]
+    pub protocol: ProtocolChoice,
+    /// fig5: T1 transitions `off`, `on` or `both`.
+    #[arg(long, value_enum, default_value = "off")]
+    pub t1: T1Choice,
+    /// fig5: only these Γ, comma-separated (default 0.7,1.0,1.3).
+    #[arg(long, value_delimiter = ',')]
+    pub gammas: Option<Vec<f64>>,
+    /// fig5: only shells (h, 0) with h ≤ this (chiral ones with T ≤ h², references with h ≤ 2·this).
+    #[arg(long)]
+    pub max_h: Option<u32>,
+}
+
+/// `--protocol`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ProtocolChoice {
+    /// Full relaxation by L-BFGS.
+    Relaxed,
+    /// The paper's protocol.
+    Paper,
+    /// Both.
+    All,
+}
+
+/// `--t1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum T1Choice {
+    /// Without T1 transitions.
+    Off,
+    /// With `t1_transitions`.
+    On,
+    /// Both.
+    Both,
+}
+
+fn fig5_options(args: &ReproduceArgs) -> Result<Fig5Options, ConfigError> {
+    let protocols = match args.protocol {
+        ProtocolChoice::Relaxed => vec![Protocol::Relaxed],
+        ProtocolChoice::Paper => vec![Protocol::Paper],
+        ProtocolChoice::All => vec![Protocol::Relaxed, Protocol::Paper],
+    };
+    let t1 = match args.t1 {
+        T1Choice::Off => vec![false],
+        T1Choice::On => vec![true],
+        T1Choice::Both => vec![false, true],
+    };
+    if let Some(g) = args
+        .gammas
+        .iter()
+        .flatten()
+        .find(|g| !(g.is_finite() && **g > 0.0))
+    {
+        return Err(ConfigError::new(
+            "--gammas",
+            format!("must be positive, got {g}"),
+        ));
+    }
+    if args.max_h == Some(0) {
+        return Err(ConfigError::new("--max-h", "must be at least 1"));
+    }
+    let fig5_only = args.protocol != ProtocolChoice::Relaxed
+        || args.t1 != T1Choice::Off
+        || args.gammas.is_some()
+        || args.max_h.is_some();
+    if fig5_only && args.figure != Figure::Fig5 {
+        return Err(ConfigError::new(
+            "--protocol",
+            "--protocol, --t1, --gammas and --max-h apply to fig5 only",
+        ));
+    }
+    Ok(Fig5Options {
+        protocols,
+        t1,
+        gammas: args.gammas.clone(),
+        max_h: args.max_h,
+    })
 }
 
 pub fn reproduce(args: ReproduceArgs) -> Result<ExitCode, EpivmError> {
@@ -62,7 +143,9 @@ pub fn reproduce(args: ReproduceArgs) -> Result<ExitCode, EpivmError> {
         "output/reproduce/{folder}{}",
         if args.quick { "_quick" } else { "" }
     );
+    let fig5 = fig5_options(&args)?;
     let options = Options {
+        fig5,
         quick: args.quick,
         out: args.out.unwrap_or_else(|| PathBuf::from(default)),
         jobs: args.jobs.unwrap_or_else(rayon::current_num_threads),

@@ -12,7 +12,10 @@
 //!
 //! The free edges add a share ∝ perimeter/area ∝ 1/√A to both moduli (to κ_G far more than to
 //! κ), so `fig3_bulk.csv` extrapolates each Γ's smallest-c κ and κ_G over all plate sizes to
-//! 1/√A = 0 ([`super::edge_extrapolation`]): the bulk moduli the closed forms describe.
+//! 1/√A = 0 ([`super::edge_extrapolation`]): the bulk moduli the closed forms describe. Its
+//! `theory` column uses the k_c this run fitted (`k_c_fit`), so at Γ = 1 the cylinder's κ agrees
+//! partly by construction; `*_kc_paper` columns compare with the paper's k_c ≈ 1.26 instead
+//! (κ_G's absolute error is the same under both, see above).
 //!
 //! E_FEM is the stretching energy of the sphere's deflection on the Lx × Ly rectangle
 //! (supplement V; Lx = √3 nx s, Ly = 3/2 ny s with N ζ s² = A), μ = G/2, λ = G, Richardson-
@@ -332,8 +335,16 @@ pub(super) struct BulkModulus {
     /// κ_G (sphere) or κ (cylinder).
     pub(super) sphere: bool,
     pub(super) c: f64,
+    /// With the k_c fitted by the same run (at Γ = 1 on the largest plate: at Γ = 1 the
+    /// cylinder's agreement is then partly self-referenced).
     pub(super) theory: f64,
     pub(super) fit: Option<EdgeFit>,
+    /// The k_c of `theory`.
+    pub(super) k_c: f64,
+    /// With the paper's k_c ≈ 1.26 ([`DEFAULT_K_C`]).
+    pub(super) theory_paper: f64,
+    /// The extrapolation with κ_G measured against κ(1.26) (the cylinder's: the same as `fit`).
+    pub(super) fit_paper: Option<EdgeFit>,
 }
 
 fn bulk_moduli(rows: &[Row], k_c: f64, sizes: &[(u32, u32)]) -> Vec<BulkModulus> {
@@ -351,26 +362,33 @@ fn bulk_moduli(rows: &[Row], k_c: f64, sizes: &[(u32, u32)]) -> Vec<BulkModulus>
                     mine.min_by(|a, b| a.c.total_cmp(&b.c))
                 })
                 .collect();
-            let modulus = |r: &Row| {
+            let modulus = |r: &Row, k: f64| {
                 if sphere {
-                    kappa_g(r, k_c)
+                    kappa_g(r, k)
                 } else {
                     r.coefficient
                 }
             };
-            let points: Vec<(f64, f64)> = smallest.iter().map(|r| (r.area, modulus(r))).collect();
-            let theory = if sphere {
-                saddle_splay_modulus(g, k_c)
-            } else {
-                bending_rigidity(g, k_c)
+            let points = |k: f64| -> Vec<(f64, f64)> {
+                smallest.iter().map(|r| (r.area, modulus(r, k))).collect()
+            };
+            let theory = |k: f64| {
+                if sphere {
+                    saddle_splay_modulus(g, k)
+                } else {
+                    bending_rigidity(g, k)
+                }
             };
             let c = smallest.iter().map(|r| r.c).fold(f64::NAN, f64::max);
             out.push(BulkModulus {
                 gamma,
                 sphere,
                 c,
-                theory,
-                fit: extrapolate(&points),
+                theory: theory(k_c),
+                fit: extrapolate(&points(k_c)),
+                k_c,
+                theory_paper: theory(DEFAULT_K_C),
+                fit_paper: extrapolate(&points(DEFAULT_K_C)),
             });
         }
     }
@@ -389,8 +407,14 @@ fn write_bulk_csv(rows: &[BulkModulus], path: &std::path::Path) -> Result<(), Ep
         "theory",
         "relative_error",
         "absolute_error",
+        "k_c_fit",
+        "bulk_kc_paper",
+        "theory_kc_paper",
+        "relative_error_kc_paper",
+        "absolute_error_kc_paper",
     ]);
     for b in rows {
+        let bulk_paper = b.fit_paper.map_or(f64::NAN, |f| f.bulk);
         let fit = |f: fn(&EdgeFit) -> f64| Cell::Num(b.fit.as_ref().map_or(f64::NAN, f));
         let bulk = b.fit.map_or(f64::NAN, |f| f.bulk);
         csv.push(vec![
@@ -404,6 +428,11 @@ fn write_bulk_csv(rows: &[BulkModulus], path: &std::path::Path) -> Result<(), Ep
             Cell::Num(b.theory),
             Cell::Num(bulk / b.theory - 1.0),
             Cell::Num(bulk - b.theory),
+            Cell::Num(b.k_c),
+            Cell::Num(bulk_paper),
+            Cell::Num(b.theory_paper),
+            Cell::Num(bulk_paper / b.theory_paper - 1.0),
+            Cell::Num(bulk_paper - b.theory_paper),
         ]);
     }
     csv.write(path)
@@ -421,17 +450,27 @@ fn print_bulk(rows: &[BulkModulus]) {
             continue;
         };
         println!(
-            "Γ = {:.1} {name} at c = {}: {:.4} vs {:.4} ({:+.2} %, Δ {:+.4}); edge slope {:+.3}, \
-             largest residual {:.1e} over {} sizes",
+            "Γ = {:.1} {name} at c = {}: {:.4} vs {:.4} ({:+.2} %, Δ {:+.4}) with this run's k_c = {:.4}; \
+             edge slope {:+.3}, largest residual {:.1e} over {} sizes",
             b.gamma,
             b.c,
             f.bulk,
             b.theory,
             percent(f.bulk, b.theory),
             f.bulk - b.theory,
+            b.k_c,
             f.slope,
             f.max_residual,
             f.sizes
         );
+        if let Some(p) = b.fit_paper {
+            println!(
+                "          with the paper's k_c = {DEFAULT_K_C}: {:.4} vs {:.4} ({:+.2} %, Δ {:+.4})",
+                p.bulk,
+                b.theory_paper,
+                percent(p.bulk, b.theory_paper),
+                p.bulk - b.theory_paper
+            );
+        }
     }
 }

@@ -24,8 +24,12 @@ use epivm_core::error::EpivmError;
 use epivm_plugins::elastic_shell::reference_scene;
 use epivm_plugins::theory::shells::ICOSAHEDRAL_FVK_THRESHOLD;
 
+use epivm_plugins::modifiers::shell_observables::CellCentre;
+
 use super::fig5_collapse::{describe, events, smallest_area_fractions};
-use super::fig5_kico::{fit, in_fit, KIco};
+use super::fig5_combos::{main_k, ComboFit};
+use super::fig5_kico::{fit, in_fit};
+use super::fig5_protocol::{combinations, Combination, Protocol};
 use super::{param, value, Cell, Csv, Options, GAMMAS};
 use crate::sweep::{PointResult, SweepPoint};
 
@@ -59,6 +63,8 @@ pub(super) struct Shell {
     pub(super) h: u32,
     pub(super) k: u32,
     pub(super) delta_gamma: f64,
+    /// The protocol and T1 setting (faceting set; the default elsewhere).
+    pub(super) combo: Combination,
 }
 
 impl Shell {
@@ -88,10 +94,14 @@ impl Shell {
             Set::Reference => reference_scene(self.h, self.k, self.gamma, 1),
             _ => vm_scene(self),
         };
-        SweepPoint {
-            params: params.map(|(k, v)| (k.to_owned(), v)).to_vec(),
-            scene,
-        }
+        let mut params: Vec<(String, String)> = params.map(|(k, v)| (k.to_owned(), v)).to_vec();
+        params.extend(
+            self.combo
+                .params()
+                .into_iter()
+                .map(|(k, v)| (k.to_owned(), v)),
+        );
+        SweepPoint { params, scene }
     }
 }
 
@@ -118,15 +128,21 @@ fn vm_scene(s: &Shell) -> String {
     } else {
         (1e-7, "")
     };
+    let combo = s.combo;
+    let (start, t1, solver) = (
+        combo.generator_params(),
+        combo.modifiers(),
+        combo.solver(max_force, max_steps),
+    );
     format!(
         r#"Scene(
     name: "fig5_{h}_{k}",
     seed: 1,
-    generator: (name: "caspar_klug", params: (h: {h}, k: {k}, gamma_apical: {gamma:?}, gamma_basal: {gamma:?})),
+    generator: (name: "caspar_klug", params: (h: {h}, k: {k}, gamma_apical: {gamma:?}, gamma_basal: {gamma:?}{start})),
     forces: [(name: "surface_tension")],
     constraints: [(name: "volume_constraint")],
-    modifiers: [{patterning}(name: "shell_observables"), (name: "collapse_detector")],
-    solver: (name: "lbfgs", stop: (max_force: {max_force:e}, max_steps: {max_steps})),
+    modifiers: [{patterning}{t1}(name: "shell_observables", params: (cell_centre: "vertex_mean")), (name: "collapse_detector")],
+    solver: {solver},
     writers: [{writers}],{stability}
 )"#
     )
@@ -144,7 +160,22 @@ struct Plan {
     ref_gammas: Vec<f64>,
 }
 
-fn plan(quick: bool) -> Plan {
+fn plan(quick: bool, options: &Fig5Options) -> Plan {
+    let mut plan = full_or_quick_plan(quick);
+    if let Some(gammas) = &options.gammas {
+        plan.gammas = gammas.clone();
+    }
+    if let Some(max_h) = options.max_h {
+        let t_max = max_h * max_h;
+        plan.sizes.retain(|&h| h <= max_h);
+        plan.chiral.retain(|&(h, k)| h * h + h * k + k * k <= t_max);
+        plan.stability_sizes.retain(|&h| h <= max_h);
+        plan.ref_sizes.retain(|&(h, _)| h <= 2 * max_h);
+    }
+    plan
+}
+
+fn full_or_quick_plan(quick: bool) -> Plan {
     if quick {
         return Plan {
             gammas: vec![1.0],
@@ -173,8 +204,33 @@ fn plan(quick: bool) -> Plan {
     }
 }
 
+/// What `reproduce fig5` runs beyond the default (`--protocol`, `--t1`, `--gammas`, `--max-h`).
+#[derive(Clone, Debug)]
+pub struct Fig5Options {
+    /// The protocols of the faceting and stability sets (default: relaxed).
+    pub protocols: Vec<Protocol>,
+    /// T1 transitions off and/or on (default: off).
+    pub t1: Vec<bool>,
+    /// Only these Γ (default: 0.7, 1.0, 1.3; the quick sweep: 1.0).
+    pub gammas: Option<Vec<f64>>,
+    /// Only shells (h, 0) with h ≤ this, chiral ones with T ≤ h², references with h ≤ 2·this.
+    pub max_h: Option<u32>,
+}
+
+impl Default for Fig5Options {
+    fn default() -> Self {
+        Self {
+            protocols: vec![Protocol::Relaxed],
+            t1: vec![false],
+            gammas: None,
+            max_h: None,
+        }
+    }
+}
+
 /// The shells of the full or the quick sweep.
-fn shells(quick: bool) -> Vec<Shell> {
+fn shells(quick: bool, options: &Fig5Options) -> Vec<Shell> {
+    let combos = combinations(&options.protocols, &options.t1);
     let Plan {
         gammas,
         sizes,
@@ -184,18 +240,25 @@ fn shells(quick: bool) -> Vec<Shell> {
         stability_sizes,
         ref_sizes,
         ref_gammas,
-    } = plan(quick);
+    } = plan(quick, options);
     let shell = |set, gamma, h, k, delta_gamma| Shell {
         set,
         gamma,
         h,
         k,
         delta_gamma,
+        combo: Combination::default(),
     };
     let mut out = Vec::new();
-    for &g in &gammas {
-        let all = sizes.iter().map(|&h| (h, 0)).chain(chiral.iter().copied());
-        out.extend(all.map(|(h, k)| shell(Set::Faceting, g, h, k, 0.0)));
+    for &combo in &combos {
+        for &g in &gammas {
+            let all = sizes.iter().map(|&h| (h, 0)).chain(chiral.iter().copied());
+            let with = |(h, k)| Shell {
+                combo,
+                ..shell(Set::Faceting, g, h, k, 0.0)
+            };
+            out.extend(all.map(with));
+        }
     }
     for &(h, k) in &ref_sizes {
         out.extend(
@@ -210,6 +273,8 @@ fn shells(quick: bool) -> Vec<Shell> {
             .iter()
             .map(|&(g, h)| shell(Set::Collapse, g, h, 0, 0.0)),
     );
+    // The stability set is the fully relaxed shells' (issue 14): one set whatever the
+    // combinations, shared by all of them.
     for &g in &gammas {
         out.extend(
             stability_sizes
@@ -220,47 +285,79 @@ fn shells(quick: bool) -> Vec<Shell> {
     out
 }
 
-/// A finished point with its shell.
+/// A finished point with its shell, read with the cell centre `centre`.
+#[derive(Clone)]
 pub(super) struct Row {
     pub(super) shell: Shell,
     pub(super) result: PointResult,
+    pub(super) centre: CellCentre,
 }
 
 impl Row {
     pub(super) fn get(&self, key: &str) -> f64 {
         value(&self.result, key).unwrap_or(f64::NAN)
     }
+    /// A shell observable under the row's centre (the reference shell has one definition).
+    pub(super) fn observable(&self, key: &str) -> f64 {
+        if self.shell.set == Set::Reference {
+            return self.get(key);
+        }
+        self.get(&format!("{key}_{}", self.centre.label()))
+    }
     pub(super) fn alpha(&self) -> f64 {
-        self.get("asphericity")
+        self.observable("asphericity")
     }
     pub(super) fn fvk(&self) -> f64 {
-        self.get("fvk_number")
+        self.observable("fvk_number")
+    }
+    pub(super) fn mean_radius(&self) -> f64 {
+        self.observable("mean_radius")
+    }
+    /// The same point read with another centre.
+    pub(super) fn with_centre(&self, centre: CellCentre) -> Row {
+        Row {
+            centre,
+            ..self.clone()
+        }
     }
 }
+
+/// The cell centre of the main fit, the table and the plots: the paper's code's.
+pub(super) const MAIN_CENTRE: CellCentre = CellCentre::VertexMean;
 
 /// Runs the sweep and writes fig5.csv, fig5.png and the table.
 pub fn reproduce(options: &Options) -> Result<(), EpivmError> {
-    let shells = shells(options.quick);
+    let shells = shells(options.quick, &options.fig5);
     let points = shells.iter().map(Shell::point).collect();
     let results = super::run_points(points, options)?;
-    let rows: Vec<Row> = shells
+    let all: Vec<Row> = shells
         .into_iter()
         .zip(results)
-        .map(|(shell, result)| Row { shell, result })
+        .map(|(shell, result)| Row {
+            shell,
+            result,
+            centre: MAIN_CENTRE,
+        })
         .collect();
-    debug_assert!(rows
+    debug_assert!(all
         .iter()
         .all(|r| param(&r.result, "h") == r.shell.h.to_string()));
-    let k_ico = fit(&rows);
-    write_csv(&rows, &k_ico, &options.out)?;
-    let reference = super::fig5_kico::reference_sizes(&rows).last().copied();
-    k_ico.write_csv(reference, &options.out.join("fig5_kico.csv"))?;
-    super::fig5_table::print(&rows, &k_ico);
-    super::fig5_stability::print(&rows);
-    super::fig5_plots::write(&rows, &k_ico, &options.out.join("fig5.png"))
+    let combos = combinations(&options.fig5.protocols, &options.fig5.t1);
+    let fits = super::fig5_combos::fit_all(&all, &combos);
+    let main = super::fig5_combos::rows_of(&all, combos[0], MAIN_CENTRE);
+    let k_ico = fit(&main);
+    write_csv(&all, &fits, &options.out)?;
+    super::fig5_combos::write_csv(&all, &fits, &options.out.join("fig5_kico.csv"))?;
+    super::fig5_table::print(&main, &k_ico);
+    super::fig5_stability::print(&main);
+    super::fig5_combos::print(&all, &fits);
+    super::fig5_plots::write(&main, &k_ico, &options.out.join("fig5.png"))
 }
 
-fn write_csv(rows: &[Row], k_ico: &KIco, out: &Path) -> Result<(), EpivmError> {
+/// fig5.csv: every point of every combination; `asphericity`, `mean_radius`, `fvk_number`,
+/// `rescaled_x` and `k_ico` (the combination's main fit) with the main centre, then both
+/// centres' values under suffixed names.
+fn write_csv(rows: &[Row], fits: &[ComboFit], out: &Path) -> Result<(), EpivmError> {
     let mut csv = Csv::new(&[
         "model",
         "set",
@@ -285,7 +382,19 @@ fn write_csv(rows: &[Row], k_ico: &KIco, out: &Path) -> Result<(), EpivmError> {
         "max_force",
         "max_volume_error",
         "wall_seconds",
+        "protocol",
+        "t1",
+        "asphericity_centroid",
+        "asphericity_vertex_mean",
+        "mean_radius_centroid",
+        "mean_radius_vertex_mean",
+        "fvk_number_centroid",
+        "fvk_number_vertex_mean",
+        "time",
+        "max_area_change",
+        "t1_performed",
     ]);
+    let first = fits.first().map(|f| f.combo).unwrap_or_default();
     for row in rows {
         let s = row.shell;
         let (apical, basal) = if s.set == Set::Collapse {
@@ -293,11 +402,22 @@ fn write_csv(rows: &[Row], k_ico: &KIco, out: &Path) -> Result<(), EpivmError> {
         } else {
             (f64::NAN, f64::NAN)
         };
+        let combo = if s.set == Set::Faceting {
+            s.combo
+        } else {
+            first
+        };
+        let k_ico = main_k(fits, combo);
         let x = if s.set == Set::Reference {
             row.fvk()
         } else {
-            k_ico.value * row.fvk()
+            k_ico * row.fvk()
         };
+        let both =
+            |key: &str| CellCentre::ALL.map(|c| Cell::Num(row.with_centre(c).observable(key)));
+        let [ac, av] = both("asphericity");
+        let [rc, rv] = both("mean_radius");
+        let [fc, fv] = both("fvk_number");
         let num = Cell::Num;
         let get = |k: &str| Cell::Num(row.get(k));
         csv.push(vec![
@@ -308,11 +428,11 @@ fn write_csv(rows: &[Row], k_ico: &KIco, out: &Path) -> Result<(), EpivmError> {
             num(s.k.into()),
             get("cells"),
             num(s.delta_gamma),
-            get("asphericity"),
-            get("mean_radius"),
-            get("fvk_number"),
+            num(row.alpha()),
+            num(row.mean_radius()),
+            num(row.fvk()),
             num(x),
-            num(k_ico.value),
+            num(k_ico),
             num(f64::from(u8::from(in_fit(row)))),
             get("defect_radius_excess"),
             Cell::Text(describe(&events(row.result.summary.as_ref()))),
@@ -324,6 +444,17 @@ fn write_csv(rows: &[Row], k_ico: &KIco, out: &Path) -> Result<(), EpivmError> {
             get("max_force"),
             get("max_volume_error"),
             get("wall_seconds"),
+            Cell::Text(combo.label().split('_').next().unwrap_or("").into()),
+            Cell::Text(if combo.t1 { "on" } else { "off" }.into()),
+            ac,
+            av,
+            rc,
+            rv,
+            fc,
+            fv,
+            get("time"),
+            get("max_area_change"),
+            get("t1_performed"),
         ]);
     }
     csv.write(&out.join("fig5.csv"))
@@ -338,8 +469,17 @@ mod tests {
 
     #[test]
     fn every_scene_parses_and_point_ids_are_unique() {
-        for quick in [true, false] {
-            let shells = shells(quick);
+        let all = Fig5Options {
+            protocols: vec![Protocol::Relaxed, Protocol::Paper],
+            t1: vec![false, true],
+            ..Default::default()
+        };
+        for (quick, options) in [
+            (true, &all),
+            (false, &Fig5Options::default()),
+            (false, &all),
+        ] {
+            let shells = shells(quick, options);
             let mut ids: Vec<String> = shells.iter().map(|s| s.point().id()).collect();
             for s in &shells {
                 let text = s.point().scene;
@@ -350,7 +490,7 @@ mod tests {
             ids.dedup();
             assert_eq!(ids.len(), n, "duplicate point ids");
         }
-        let full = shells(false);
+        let full = shells(false, &Fig5Options::default());
         let faceting = full.iter().filter(|s| s.set == Set::Faceting);
         assert_eq!(faceting.clone().filter(|s| s.k == 0).count(), 3 * 22);
         assert!(faceting.clone().any(|s| (s.h, s.k) == (23, 0)));
@@ -360,6 +500,7 @@ mod tests {
             h: 3,
             k: 2,
             delta_gamma: 0.0,
+            combo: Combination::default(),
         };
         assert_eq!(10 * chiral.t() + 2, 192);
     }

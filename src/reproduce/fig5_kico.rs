@@ -1,13 +1,9 @@
 //! Fig. 5(a)'s k_ico: which faceting rows enter the fit, the fit to all Γ at once and per Γ,
 //! against each reference size, and how it moves as more of the small shells are left out.
 
-use std::path::Path;
-
-use epivm_core::error::EpivmError;
-
 use super::fig5::{Row, Set};
 use super::fig5_fit::{bootstrap_sd, fit_k, rms_log_residual, LogCurve};
-use super::{Cell, Csv};
+use super::Cell;
 
 /// Smallest shells left out of the fit (the paper's finite-size deviation): T below this.
 pub const FIT_MIN_T: u32 = 25;
@@ -153,24 +149,23 @@ pub(super) fn fit(rows: &[Row]) -> KIco {
 }
 
 impl KIco {
-    /// fig5_kico.csv: one row per fit — `gammas` "all" or one Γ, `min_t` the smallest T in it,
-    /// `reference_h`, `reference_k` the reference size it is laid onto, `points` (all-Γ main fit
-    /// only), `k_ico`, `bootstrap_sd` and `rms_log_residual` (main fit only, else empty).
-    pub(super) fn write_csv(
-        &self,
-        reference: Option<(u32, u32)>,
-        path: &Path,
-    ) -> Result<(), EpivmError> {
-        let mut csv = Csv::new(&[
-            "gammas",
-            "min_t",
-            "reference_h",
-            "reference_k",
-            "points",
-            "k_ico",
-            "bootstrap_sd",
-            "rms_log_residual",
-        ]);
+    /// The columns of [`KIco::csv_rows`].
+    pub(super) const HEADER: [&'static str; 8] = [
+        "gammas",
+        "min_t",
+        "reference_h",
+        "reference_k",
+        "points",
+        "k_ico",
+        "bootstrap_sd",
+        "rms_log_residual",
+    ];
+
+    /// fig5_kico.csv's rows of this fit: one per fit — `gammas` "all" or one Γ, `min_t` the
+    /// smallest T in it, `reference_h`, `reference_k` the reference size it is laid onto,
+    /// `points` (all-Γ main fit only), `k_ico`, `bootstrap_sd` and `rms_log_residual` (main fit
+    /// only, else empty).
+    pub(super) fn csv_rows(&self, reference: Option<(u32, u32)>) -> Vec<Vec<Cell>> {
         let nan = f64::NAN;
         let largest = reference.map_or([nan; 2], |(h, k)| [h.into(), k.into()]);
         // (Γ or "all", smallest T, reference (h, k), k_ico); the main fit's spread goes on its row.
@@ -194,10 +189,11 @@ impl KIco {
                     .map(|&(g, k)| (format!("{g}"), cut.min_t, largest, k)),
             );
         }
+        let mut rows = Vec::new();
         for (i, (gammas, min_t, [h, k], value)) in fits.into_iter().enumerate() {
             let main = i == 0;
             let only_main = |v: f64| Cell::Num(if main { v } else { nan });
-            csv.push(vec![
+            rows.push(vec![
                 Cell::Text(gammas),
                 Cell::Num(min_t.into()),
                 Cell::Num(h),
@@ -208,6 +204,6 @@ impl KIco {
                 only_main(self.rms),
             ]);
         }
-        csv.write(path)
+        rows
     }
 }

@@ -30,12 +30,16 @@ pub mod fig4_threshold;
 pub mod fig5;
 /// Fig. 5(c): collapse events and the smallest apical/basal area fractions of a point.
 pub mod fig5_collapse;
+/// Fig. 5: k_ico for every cell centre × protocol × T1 combination.
+pub mod fig5_combos;
 /// Fig. 5(a): the k_ico fit of the VM asphericities onto the reference curve.
 pub mod fig5_fit;
 /// Fig. 5(a): which rows enter the k_ico fit, and the fits.
 pub mod fig5_kico;
 /// fig5.png: the faceting and the patterning panels.
 pub mod fig5_plots;
+/// Fig. 5: the relaxed and the paper's protocol of a shell, T1 transitions off or on.
+pub mod fig5_protocol;
 /// The shells' lowest Hessian eigenvalue across sizes.
 pub mod fig5_stability;
 /// The printed report of Fig. 5.
@@ -61,6 +65,8 @@ pub struct Options {
     pub jobs: usize,
     /// Show the progress bar.
     pub progress: bool,
+    /// Fig. 5's protocols, T1 settings and restrictions.
+    pub fig5: fig5::Fig5Options,
 }
 
 /// A plate: size (nx, ny) and tension Γ.
