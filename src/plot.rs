@@ -28,6 +28,17 @@ pub const DEJAVU: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
+    /// How its points are drawn.
+    pub marker: Marker,
+}
+
+/// A point marker.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Marker {
+    /// A filled circle in the series' colour.
+    Circle,
+    /// A black cross, never joined by lines (e.g. runs that hit a cap).
+    Cross,
 }
 
 impl Series {
@@ -35,6 +46,7 @@ impl Series {
         Self {
             label: label.into(),
             points,
+            marker: Marker::Circle,
         }
     }
 }
@@ -58,6 +70,9 @@ pub struct Chart {
     pub lines: bool,
     /// Image size in pixels.
     pub size: (u32, u32),
+    /// Empty space above the data for the legend, as a fraction of the data's height (of its
+    /// decades on a log axis), so the legend hides no point.
+    pub legend_headroom: f64,
 }
 
 impl Chart {
@@ -71,6 +86,7 @@ impl Chart {
             y_scale: Scale::Linear,
             lines: true,
             size: (1000, 700),
+            legend_headroom: 0.0,
         }
     }
 }
@@ -138,12 +154,19 @@ pub fn write_png(path: &Path, chart: &Chart, series: &[Series]) -> Result<(), Ep
         .iter()
         .map(|s| {
             let points = s.points.iter().copied().filter(|p| usable(p, chart));
-            Series::new(s.label.clone(), points.collect())
+            Series {
+                points: points.collect(),
+                ..s.clone()
+            }
         })
         .collect();
     let all = || kept.iter().flat_map(|s| s.points.iter());
     let xs = range(all().map(|p| p.0), chart.x_scale);
-    let ys = range(all().map(|p| p.1), chart.y_scale);
+    let mut ys = range(all().map(|p| p.1), chart.y_scale);
+    ys.end = match chart.y_scale {
+        Scale::Log => ys.end * (ys.end / ys.start).powf(chart.legend_headroom),
+        Scale::Linear => ys.end + (ys.end - ys.start) * chart.legend_headroom,
+    };
     let result = match (chart.x_scale, chart.y_scale) {
         (Scale::Linear, Scale::Linear) => draw(path, chart, &kept, xs, ys),
         (Scale::Log, Scale::Linear) => draw(path, chart, &kept, xs.log_scale(), ys),
@@ -210,6 +233,16 @@ where
         .y_label_formatter(&|v| tick(*v))
         .draw()?;
     for (i, s) in series.iter().enumerate() {
+        if s.marker == Marker::Cross {
+            ctx.draw_series(
+                s.points
+                    .iter()
+                    .map(|&p| Cross::new(p, 7, BLACK.stroke_width(2))),
+            )?
+            .label(&s.label)
+            .legend(|(x, y)| Cross::new((x + 10, y), 7, BLACK.stroke_width(2)));
+            continue;
+        }
         let style = colour(i).stroke_width(2);
         if chart.lines {
             ctx.draw_series(LineSeries::new(s.points.iter().copied(), style))?;

@@ -43,6 +43,9 @@ pub struct BenchOptions {
     /// relax: also time L-BFGS to 1e-6 on (5,0), (8,0), (12,0), (16,0), (23,0).
     #[arg(long)]
     pub scaling: bool,
+    /// relax: redraw relax.png from the folder's relax.csv (no benchmark run).
+    #[arg(long)]
+    pub plot_only: bool,
 }
 
 pub fn bench(args: BenchArgs) -> Result<ExitCode, EpivmError> {

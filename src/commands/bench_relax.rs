@@ -17,7 +17,6 @@ use epivm_core::registry;
 use epivm_plugins::modifiers::shell_observables::shell_shape;
 
 use super::bench::{build, log_slope, shell_scene, write_csv, BenchOptions};
-use crate::plot::{self, Chart, Scale, Series};
 
 /// Force targets of the table; 1e-7 is the speed-up comparison.
 const TARGETS: [f64; 4] = [1e-4, 1e-6, 1e-7, 1e-8];
@@ -131,14 +130,13 @@ fn relative(a: f64, reference: f64) -> f64 {
     (a - reference).abs() / reference.abs()
 }
 
-/// Relaxes `problem` with every solver; table rows, CSV lines and plot series.
+/// Relaxes `problem` with every solver; table rows and CSV lines (the plot is drawn from the CSV).
 fn compare(
     problem: &str,
     scene: &dyn Fn(&str) -> String,
     shell: bool,
     options: &BenchOptions,
     csv: &mut Vec<String>,
-    series: &mut Vec<Series>,
 ) -> Result<(), EpivmError> {
     let mut with_reference = TARGETS.to_vec();
     with_reference.push(REFERENCE);
@@ -163,7 +161,6 @@ fn compare(
         "solver            target  converged   steps  gradients   wall [s]  rel. E error  α error"
     );
     for run in &runs {
-        let mut points = Vec::new();
         for (k, &target) in TARGETS.iter().enumerate() {
             let (c, converged) = match &run.reached[k] {
                 Some(c) => (c.clone(), true),
@@ -171,9 +168,6 @@ fn compare(
             };
             let e_err = relative(c.energy, reference.energy);
             let a_err = relative(c.asphericity, reference.asphericity);
-            if converged && target != 1e-7 {
-                points.push((c.wall, e_err));
-            }
             let note = if converged { "" } else { run.ended.as_str() };
             println!(
                 "{:<17} {target:>7.0e} {:>10} {:>7} {:>10} {:>10.3} {e_err:>13.2e} {a_err:>8.1e} {note}",
@@ -188,7 +182,6 @@ fn compare(
                 run.cells, run.solver, c.force, c.steps, c.gradients, c.wall, c.energy, c.asphericity
             ));
         }
-        series.push(Series::new(format!("{problem} {}", run.solver), points));
     }
     ratio(problem, &runs, 2);
     Ok(())
@@ -215,8 +208,13 @@ fn ratio(problem: &str, runs: &[Run], k: usize) {
 }
 
 pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
+    if options.plot_only {
+        let (csv, png) = (options.out.join("relax.csv"), options.out.join("relax.png"));
+        super::bench_relax_plot::plot(&csv, &png)?;
+        println!("-> {} (from {})", png.display(), csv.display());
+        return Ok(ExitCode::SUCCESS);
+    }
     let mut csv = vec!["problem,cells,solver,target_force,converged,reached_force,steps,gradient_evaluations,wall_seconds,energy,relative_energy_error,asphericity,asphericity_error,note".to_owned()];
-    let mut series = Vec::new();
     let load = super::bench::load_average();
     let (shell, (nx, ny)) = if options.quick {
         (5, (10, 10))
@@ -230,17 +228,9 @@ pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
         true,
         options,
         &mut csv,
-        &mut series,
     )?;
     let name = format!("plate_{nx}_{ny}");
-    compare(
-        &name,
-        &|s| plate_scene(nx, ny, s),
-        false,
-        options,
-        &mut csv,
-        &mut series,
-    )?;
+    compare(&name, &|s| plate_scene(nx, ny, s), false, options, &mut csv)?;
     if options.large {
         let targets = [1e-7];
         let mut runs = Vec::new();
@@ -285,17 +275,9 @@ pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
     let after = super::bench::load_average();
     println!("load average before/after: {load:.2} / {after:.2}");
     let path = write_csv(&options.out, "relax.csv", &csv)?;
-    let chart = Chart {
-        x_scale: Scale::Log,
-        y_scale: Scale::Log,
-        ..Chart::new(
-            "speed–accuracy frontier (max force 1e-4, 1e-6, 1e-8)",
-            "wall time [s]",
-            "relative energy error vs L-BFGS at 1e-10",
-        )
-    };
+    // The PNG is drawn from the CSV just written: `--plot-only` redraws it the same way.
     let png = options.out.join("relax.png");
-    plot::write_png(&png, &chart, &series)?;
+    super::bench_relax_plot::plot(&path, &png)?;
     println!("-> {}, {}", path.display(), png.display());
     Ok(ExitCode::SUCCESS)
 }

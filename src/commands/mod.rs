@@ -8,6 +8,8 @@ pub mod bench_kernels;
 pub mod bench_reindex;
 /// `epivm bench relax`: every solver to several force tolerances against a reference.
 pub mod bench_relax;
+/// relax.png drawn from relax.csv.
+pub mod bench_relax_plot;
 /// `epivm check`: validate a scene without running it.
 pub mod check;
 /// `epivm plugins`: the registered plugins and their parameters.

@@ -9,6 +9,9 @@ use super::Cell;
 pub const FIT_MIN_T: u32 = 25;
 /// Asphericities below this are the round shells' lattice floor, not faceting: left out.
 pub const FIT_MIN_ALPHA: f64 = 1e-4;
+/// Fewer points than this give a k_ico but no fit (one point fixes k exactly, its bootstrap
+/// spread is 0): reports say so instead of printing it as a result.
+pub const MIN_FIT_POINTS: usize = 3;
 /// Smallest T of the further fits that leave out more of the small shells.
 pub const SIZE_CUTS: [u32; 3] = [64, 144, 225];
 

@@ -1,6 +1,9 @@
 //! fig5.png: (a) α against k_ico·Y⟨R⟩²/κ on log–log axes, one colour per Γ (circles (h, 0),
-//! triangles chiral), the reference model's curves (solid: largest size, dashed: smaller) and
-//! the literature threshold 154 (dotted); (d) α against ΔΓ for the patterned (5, 0) shell.
+//! triangles chiral), the reference model's curves (solid: largest size, dashed with shorter
+//! dashes and lighter grey the smaller the size) and the literature threshold 154 (dotted);
+//! (b) α against ΔΓ for the patterned (5, 0) shell (the paper's Fig. 5(d)). ⟨R⟩ and α from the
+//! rows' cell centre (the paper's vertex means). A k_ico from fewer than
+//! [`super::fig5_kico::MIN_FIT_POINTS`] points is not a fit: the title says so.
 
 use std::path::Path;
 
@@ -9,12 +12,23 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::fig5::{Row, Set, THRESHOLD};
-use super::fig5_kico::{reference_sizes, KIco};
+use super::fig5_kico::{reference_sizes, KIco, MIN_FIT_POINTS};
 use super::plots::gamma_colour;
 use crate::plot::{ensure_font, tick};
 
 type Result<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// A dashed legend sample at `(x, y)`: three dashes of `dash` px with `gap` px between.
+macro_rules! dashes {
+    ($x:expr, $y:expr, $dash:expr, $gap:expr, $style:expr) => {{
+        let (d, g) = ($dash, $gap);
+        EmptyElement::at(($x, $y))
+            + PathElement::new(vec![(0, 0), (d, 0)], $style)
+            + PathElement::new(vec![(d + g, 0), (2 * d + g, 0)], $style)
+            + PathElement::new(vec![(2 * (d + g), 0), (3 * d + 2 * g, 0)], $style)
+    }};
+}
 
 /// Positive finite bounds of the values, widened by a factor `pad` on both sides.
 fn log_range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
@@ -46,11 +60,20 @@ fn panel_a(area: &Area, rows: &[Row], k_ico: &KIco) -> Result<()> {
         .filter(|r| vm(r) || reference(r))
         .map(Row::alpha);
     let ((x0, x1), (y0, y1)) = (log_range(xs, 1.3), log_range(ys, 2.0));
-    let title = if k_ico.value.is_finite() {
-        format!("(a) faceting, k_ico = {:.2}", k_ico.value)
-    } else {
+    let title = if !k_ico.value.is_finite() {
         "(a) faceting (no reference: k_ico = 1)".to_owned()
+    } else if k_ico.points < MIN_FIT_POINTS {
+        format!(
+            "(a) faceting, k_ico = {:.2} from {} point(s): not a fit",
+            k_ico.value, k_ico.points
+        )
+    } else {
+        format!(
+            "(a) faceting, k_ico = {:.2} ± {:.2}",
+            k_ico.value, k_ico.bootstrap_sd
+        )
     };
+    let centre = rows.first().map_or("", |r| r.centre.label());
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 22))
         .margin(14)
@@ -60,14 +83,17 @@ fn panel_a(area: &Area, rows: &[Row], k_ico: &KIco) -> Result<()> {
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc("k_ico Y⟨R⟩²/κ")
+        .x_desc(format!("k_ico Y⟨R⟩²/κ (cell centres: {centre})"))
         .y_desc("asphericity α")
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 18))
+        .x_labels(6)
+        .y_labels(6)
         .x_label_formatter(&|v| tick(*v))
         .y_label_formatter(&|v| tick(*v))
         .draw()?;
     let sizes = reference_sizes(rows);
+    let n_sizes = sizes.len();
     for (i, &(h, kk)) in sizes.iter().enumerate() {
         let mut line: Vec<(f64, f64)> = rows
             .iter()
@@ -76,22 +102,22 @@ fn panel_a(area: &Area, rows: &[Row], k_ico: &KIco) -> Result<()> {
             .map(|r| (r.fvk(), r.alpha()))
             .collect();
         line.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let style = BLACK.stroke_width(2);
+        // Smaller sizes: lighter grey and shorter dashes, so each size has its own style.
+        let smaller = n_sizes - 1 - i;
+        let grey = (90 * smaller).min(180) as u8;
+        let style = RGBColor(grey, grey, grey).stroke_width(2);
+        let (dash, gap) = (12 / (smaller as u32).max(1), 5);
         let label = format!("reference ({h},{kk})");
-        if i + 1 == sizes.len() {
+        if smaller == 0 {
             chart
                 .draw_series(LineSeries::new(line, style))?
                 .label(label)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         } else {
             chart
-                .draw_series(DashedLineSeries::new(line, 8, 5, style))?
+                .draw_series(DashedLineSeries::new(line, dash, gap, style))?
                 .label(label)
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (8, 0)], style)
-                        + PathElement::new(vec![(12, 0), (20, 0)], style)
-                });
+                .legend(move |(x, y)| dashes!(x, y, dash as i32, gap as i32, style));
         }
     }
     let dotted = BLACK.stroke_width(1);
@@ -103,7 +129,7 @@ fn panel_a(area: &Area, rows: &[Row], k_ico: &KIco) -> Result<()> {
             dotted,
         ))?
         .label("k_ico γ = 154")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], dotted));
+        .legend(move |(x, y)| dashes!(x, y, 2, 5, dotted));
     let mut gammas: Vec<f64> = rows.iter().filter(vm).map(|r| r.shell.gamma).collect();
     gammas.sort_by(f64::total_cmp);
     gammas.dedup();
@@ -121,6 +147,13 @@ fn panel_a(area: &Area, rows: &[Row], k_ico: &KIco) -> Result<()> {
             .label(format!("Γ = {g:.1}"))
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
         chart.draw_series(mine(true).map(|p| TriangleMarker::new(p, 6, colour.filled())))?;
+    }
+    if rows.iter().filter(vm).any(|r| r.shell.k > 0) {
+        // Empty series: only its legend entry, for the triangles of every Γ.
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label("chiral (h,k), k > 0")
+            .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, BLACK.filled()));
     }
     chart
         .configure_series_labels()
@@ -142,7 +175,10 @@ fn panel_d(area: &Area, rows: &[Row]) -> Result<()> {
     let (y0, y1) = log_range(points.iter().map(|p| p.1), 2.0);
     let x = points.iter().fold(0.1f64, |m, p| m.max(p.0.abs())) * 1.15;
     let mut chart = ChartBuilder::on(area)
-        .caption("(d) patterned (5,0), Γ = 1.1", ("sans-serif", 22))
+        .caption(
+            "(b) patterned (5,0), Γ = 1.1 (paper's 5d)",
+            ("sans-serif", 22),
+        )
         .margin(14)
         .x_label_area_size(50)
         .y_label_area_size(80)
@@ -154,7 +190,14 @@ fn panel_d(area: &Area, rows: &[Row]) -> Result<()> {
         .y_desc("asphericity α")
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 18))
-        .x_label_formatter(&|v| format!("{v:.2}"))
+        // No "-0.00": a value that rounds to zero is 0.
+        .x_label_formatter(&|v| {
+            if v.abs() < 5e-3 {
+                "0".to_owned()
+            } else {
+                format!("{v:.2}")
+            }
+        })
         .y_label_formatter(&|v| tick(*v))
         .draw()?;
     let colour = gamma_colour(3);

@@ -46,8 +46,13 @@ pub(super) fn print(rows: &[Row]) {
             f64::NAN
         };
         let stable = cells.iter().all(|p| p.1 > 0.0);
+        let growth = if exponent.is_finite() {
+            format!("λ1 ∝ cells^{exponent:.2}")
+        } else {
+            "one size: no exponent".to_owned()
+        };
         println!(
-            "  Γ = {gamma:.1}: {}; λ1 ∝ cells^{exponent:.2}; every shell a minimum: {stable}",
+            "  Γ = {gamma:.1}: {}; {growth}; every shell a minimum: {stable}",
             line.join(", ")
         );
     }

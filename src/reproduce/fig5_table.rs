@@ -2,7 +2,7 @@
 //! collapse.
 
 use super::fig5::{Row, Set, THRESHOLD};
-use super::fig5_kico::{in_fit, reference_sizes, KIco, FIT_MIN_ALPHA, FIT_MIN_T};
+use super::fig5_kico::{in_fit, reference_sizes, KIco, FIT_MIN_ALPHA, FIT_MIN_T, MIN_FIT_POINTS};
 
 use super::fig5_collapse::{describe, events, smallest_area_fractions};
 
@@ -76,11 +76,19 @@ pub(super) fn print(rows: &[Row], k_ico: &KIco) {
             .collect();
         println!("  ({h},{k}): {}", line.join("  "));
     }
-    println!(
-        "\nk_ico = {:.3} ± {:.3} (bootstrap sd over {} points: T ≥ {FIT_MIN_T}, α ≥ {FIT_MIN_ALPHA:e}, \
-         converged; rms ln-residual {:.3}); paper ≈ 0.5",
-        k_ico.value, k_ico.bootstrap_sd, k_ico.points, k_ico.rms
-    );
+    if k_ico.points < MIN_FIT_POINTS {
+        println!(
+            "\nk_ico: {} point(s) pass the fit rule (T ≥ {FIT_MIN_T}, α ≥ {FIT_MIN_ALPHA:e}, converged): \
+             fewer than {MIN_FIT_POINTS}, no fit (the factor they give, {:.3}, is not a result)",
+            k_ico.points, k_ico.value
+        );
+    } else {
+        println!(
+            "\nk_ico = {:.3} ± {:.3} (bootstrap sd over {} points: T ≥ {FIT_MIN_T}, α ≥ {FIT_MIN_ALPHA:e}, \
+             converged; rms ln-residual {:.3}); paper ≈ 0.5",
+            k_ico.value, k_ico.bootstrap_sd, k_ico.points, k_ico.rms
+        );
+    }
     for (g, k) in &k_ico.per_gamma {
         println!("  per Γ = {g:.1}: k_ico = {k:.3}");
     }
