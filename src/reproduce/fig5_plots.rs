@@ -106,7 +106,8 @@ fn panel_a(area: &Area, rows: &[Row], k_ico: &KIco) -> Result<()> {
         let smaller = n_sizes - 1 - i;
         let grey = (90 * smaller).min(180) as u8;
         let style = RGBColor(grey, grey, grey).stroke_width(2);
-        let (dash, gap) = (12 / (smaller as u32).max(1), 5);
+        // Legend samples are three dashes, at most ~20 px: the same pattern as the line.
+        let (dash, gap) = ((5 / (smaller as u32).max(1)).max(2), 3);
         let label = format!("reference ({h},{kk})");
         if smaller == 0 {
             chart
@@ -157,7 +158,7 @@ fn panel_a(area: &Area, rows: &[Row], k_ico: &KIco) -> Result<()> {
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(SeriesLabelPosition::LowerRight)
         .label_font(("sans-serif", 15))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)

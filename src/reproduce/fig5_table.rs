@@ -101,12 +101,16 @@ pub(super) fn print(rows: &[Row], k_ico: &KIco) {
             .iter()
             .map(|(g, k)| format!("Γ = {g:.1}: {k:.3}"))
             .collect();
-        println!(
-            "  only T ≥ {}: k_ico = {:.3}; {}",
-            cut.min_t,
-            cut.all,
-            each.join(", ")
-        );
+        if cut.all.is_finite() {
+            println!(
+                "  only T ≥ {}: k_ico = {:.3}; {}",
+                cut.min_t,
+                cut.all,
+                each.join(", ")
+            );
+        } else {
+            println!("  only T ≥ {}: no shells to fit", cut.min_t);
+        }
     }
     println!(
         "  threshold k_ico γ_VM = {THRESHOLD} ↔ γ_VM = {:.0}",
