@@ -166,8 +166,9 @@ fn plot(sweep: &Sweep, path: &Path) -> Result<(), EpivmError> {
     let (nx, ny) = (sweep.setup.nx, sweep.setup.ny);
     let panel = Panel {
         title: format!("({nx}, {ny}) plate, simply supported, straight edges"),
-        x_label: "compressive stress σxx".into(),
-        y_label: "amplitude A".into(),
+        // The scenes load with σxx < 0 (compression): the axis is its magnitude.
+        x_label: "compression −σxx (scenes: σxx < 0)".into(),
+        y_label: "deflection amplitude A (length unit V^(1/3))".into(),
         x_range: 0.0..s_max,
         y_range,
         curves,

@@ -109,10 +109,19 @@ fn plot(sweep: &Sweep, path: &Path) -> Result<(), EpivmError> {
     let (mut curves, mut marks, mut keys) = (Vec::new(), Vec::new(), Vec::new());
     for (i, fit) in sweep.fits.iter().enumerate() {
         let colour = gamma_colour(i);
-        for (a, b) in [fit.pre, fit.post] {
-            // End inside the frame: plotters clamps outside points, which would bend the line.
-            let end = e_max.min(100.0 * (y_range.end - a) / b);
-            let line = vec![(0.0, a), (end, a + b * end / 100.0)];
+        // Each fit line covers its side of the knee only: the pre-buckling line from e = 0 to
+        // where the two lines cross, the post-buckling one from there to the largest strain
+        // measured on this plate (never past the data).
+        let data_max = sweep
+            .rows
+            .iter()
+            .filter(|r| r.plate == fit.plate)
+            .map(|r| 100.0 * r.strain)
+            .fold(0.0, f64::max);
+        let ((a0, b0), (a1, b1)) = (fit.pre, fit.post);
+        let knee = (100.0 * (a1 - a0) / (b0 - b1)).clamp(0.0, data_max);
+        for ((a, b), (from, to)) in [((a0, b0), (0.0, knee)), ((a1, b1), (knee, data_max))] {
+            let line = vec![(from, a + b * from / 100.0), (to, a + b * to / 100.0)];
             curves.push(Curve {
                 points: line,
                 colour,
@@ -137,13 +146,16 @@ fn plot(sweep: &Sweep, path: &Path) -> Result<(), EpivmError> {
             marker: 0,
         });
         let label = format!(
-            "Γ = {:.1}: {:.3} / {:.3}",
+            "Γ = {:.1}: slope pre {:.3}, post {:.3}",
             fit.plate.gamma, fit.pre.1, fit.post.1
         );
         keys.push((Key::Colour(colour), label));
     }
     keys.push((Key::Marker(0), "3D VM".into()));
-    keys.push((Key::Line(Line::Dashed), "linear fits (pre / post)".into()));
+    keys.push((
+        Key::Line(Line::Dashed),
+        "linear fits dσ/de before / after the knee".into(),
+    ));
     keys.push((Key::Line(Line::Dotted), "σ_crit (Timoshenko)".into()));
     let panel = Panel {
         title: format!(
@@ -151,7 +163,7 @@ fn plot(sweep: &Sweep, path: &Path) -> Result<(), EpivmError> {
             sweep.setup.nx, sweep.setup.ny
         ),
         x_label: "compressive strain e = −εxx (%)".into(),
-        y_label: "compressive stress σxx".into(),
+        y_label: "compression −σxx (scenes: σxx < 0)".into(),
         x_range: 0.0..e_max,
         y_range,
         curves,
