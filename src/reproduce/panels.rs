@@ -76,9 +76,9 @@ pub(super) fn fig2(
         let values = marks.iter().flat_map(|m| m.points.iter().map(|p| p.1));
         let theory = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1));
         let (title, y) = match (uni, poisson) {
-            (_, true) => ("(d) uniaxial: Poisson ratio", "ν = −εyy/εxx"),
-            (true, _) => ("(c) uniaxial: Young's modulus", "Y = σxx/εxx"),
-            (false, _) => ("(b) isotropic: bulk modulus", "B = σxx/(2εxx)"),
+            (_, true) => ("(c) uniaxial: Poisson ratio (paper's 2d)", "ν = −εyy/εxx"),
+            (true, _) => ("(b) uniaxial: Young's modulus (paper's 2c)", "Y = σxx/εxx"),
+            (false, _) => ("(a) isotropic: bulk modulus (paper's 2b)", "B = σxx/(2εxx)"),
         };
         Panel {
             title: title.into(),

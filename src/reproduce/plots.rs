@@ -159,10 +159,16 @@ fn draw_legend(area: &Area, keys: &[(Key, String)], columns: usize) -> Result<()
     let (width, _) = area.dim_in_pixel();
     let column_width = (width as usize / columns.max(1)) as i32;
     let font = ("sans-serif", 16).into_font().color(&BLACK);
+    // A rule and a heading: the legend is every panel's, not the one above it.
+    area.draw(&PathElement::new(
+        vec![(10, 2), (width as i32 - 10, 2)],
+        BLACK.stroke_width(1),
+    ))?;
+    area.draw(&Text::new("key (all panels):", (20, 8), font.clone()))?;
     for (i, (key, text)) in keys.iter().enumerate() {
         let (x, y) = (
             20 + column_width * (i % columns) as i32,
-            16 + 26 * (i / columns) as i32,
+            42 + 26 * (i / columns) as i32,
         );
         match key {
             Key::Colour(c) => {
@@ -197,7 +203,7 @@ pub fn write_figure(
 ) -> std::result::Result<(), EpivmError> {
     crate::plot::ensure_font().map_err(|e| EpivmError::io(path, e))?;
     let rows = keys.len().div_ceil(columns.max(1)) as u32;
-    let (panel_w, panel_h, legend_h) = (560u32, 480u32, 20 + 26 * rows);
+    let (panel_w, panel_h, legend_h) = (560u32, 480u32, 46 + 26 * rows);
     let size = (panel_w * panels.len().max(1) as u32, panel_h + legend_h);
     let draw = || -> Result<()> {
         let root = BitMapBackend::new(path, size).into_drawing_area();
