@@ -174,5 +174,6 @@ fn plot(sweep: &Sweep, path: &Path) -> Result<(), EpivmError> {
         curves,
         marks,
     };
-    write_figure(path, &[panel], &keys, 2)
+    // One panel, 560 px: one column keeps the longer keys from running into each other.
+    write_figure(path, &[panel], &keys, 1)
 }

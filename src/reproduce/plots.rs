@@ -155,7 +155,7 @@ fn draw_panel(area: &Area, panel: &Panel) -> Result<()> {
     Ok(())
 }
 
-fn draw_legend(area: &Area, keys: &[(Key, String)], columns: usize) -> Result<()> {
+fn draw_legend(area: &Area, keys: &[(Key, String)], columns: usize, panels: usize) -> Result<()> {
     let (width, _) = area.dim_in_pixel();
     let column_width = (width as usize / columns.max(1)) as i32;
     let font = ("sans-serif", 16).into_font().color(&BLACK);
@@ -164,7 +164,12 @@ fn draw_legend(area: &Area, keys: &[(Key, String)], columns: usize) -> Result<()
         vec![(10, 2), (width as i32 - 10, 2)],
         BLACK.stroke_width(1),
     ))?;
-    area.draw(&Text::new("key (all panels):", (20, 8), font.clone()))?;
+    let heading = if panels > 1 {
+        "key (all panels):"
+    } else {
+        "key:"
+    };
+    area.draw(&Text::new(heading, (20, 8), font.clone()))?;
     for (i, (key, text)) in keys.iter().enumerate() {
         let (x, y) = (
             20 + column_width * (i % columns) as i32,
@@ -216,7 +221,7 @@ pub fn write_figure(
         {
             draw_panel(area, panel)?;
         }
-        draw_legend(&bottom, keys, columns)?;
+        draw_legend(&bottom, keys, columns, panels.len())?;
         root.present()?;
         Ok(())
     };
