@@ -32,6 +32,8 @@ pub mod fig5;
 pub mod fig5_collapse;
 /// Fig. 5: k_ico for every cell centre × protocol × T1 combination.
 pub mod fig5_combos;
+/// fig5.csv: every point, both cell centres.
+pub mod fig5_csv;
 /// Fig. 5(a): the k_ico fit of the VM asphericities onto the reference curve.
 pub mod fig5_fit;
 /// Fig. 5(a): which rows enter the k_ico fit, and the fits.
