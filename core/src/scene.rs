@@ -22,6 +22,7 @@ use serde::Deserialize;
 use crate::error::ConfigError;
 use crate::params::Params;
 pub use crate::stability::StabilitySpec;
+pub use crate::stopping::AreaChangeRule;
 
 /// The schema of a component's `params` as `epivm scene-help` shows it: the plugin's own
 /// parameters (`epivm plugins`), written as a RON struct.
@@ -63,6 +64,11 @@ pub struct StoppingRule {
     pub max_steps: usize,
     /// Stop once the population has at least this many cells (growth runs; absent: never).
     pub max_cells: Option<usize>,
+    /// Or converged once no face area changed by more than a cutoff over a window (the paper's
+    /// rule; disabled when absent).
+    pub area_change: Option<AreaChangeRule>,
+    /// Give up (not converged) once the simulated time reaches this (disabled when absent).
+    pub max_time: Option<f64>,
 }
 
 impl Default for StoppingRule {
@@ -72,6 +78,8 @@ impl Default for StoppingRule {
             energy_change: None,
             max_steps: 100_000,
             max_cells: None,
+            area_change: None,
+            max_time: None,
         }
     }
 }
@@ -93,7 +101,7 @@ pub struct SolverSpec {
 
 /// How the processes (modifiers' population hooks: growth, division, T1s, ...) interleave with
 /// the solver. Both run the same processes; they differ in when and on which clock.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize, serde::Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub enum Dynamics {
     /// The processes run after every solver step on the solver's clock (the overdamped Euler's
@@ -238,6 +246,17 @@ impl Scene {
                 "solver.stop.max_force",
                 format!("must be a positive number, got {}", stop.max_force),
             ));
+        }
+        if let Some(rule) = &stop.area_change {
+            rule.validate()?;
+        }
+        if let Some(t) = stop.max_time {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(ConfigError::new(
+                    "solver.stop.max_time",
+                    format!("must be a positive number, got {t}"),
+                ));
+            }
         }
         if let Some(de) = stop.energy_change {
             if !(de.is_finite() && de > 0.0) {

@@ -45,6 +45,9 @@ pub struct BenchOptions {
     /// relax: also time L-BFGS to 1e-6 on (5,0), (8,0), (12,0), (16,0), (23,0).
     #[arg(long)]
     pub scaling: bool,
+    /// relax: redraw relax.png from the folder's relax.csv (no benchmark run).
+    #[arg(long)]
+    pub plot_only: bool,
 }
 
 impl BenchOptions {
@@ -134,6 +137,7 @@ mod tests {
             max_seconds: 600.0,
             large: false,
             scaling: false,
+            plot_only: false,
         };
         assert_eq!(options(false, None).out(), PathBuf::from("docs/bench"));
         assert_eq!(
