@@ -12,6 +12,8 @@
 pub mod analysis;
 /// Boundary conditions as constraints or loads.
 pub mod boundary;
+/// Checkpoints of a run and their exact restore (`epivm run --resume`).
+pub mod checkpoint;
 /// Which meshes a component works on, and the check of a scene's pairs.
 pub mod compatibility;
 /// Exact constraints given as sparse residual rows.

@@ -27,6 +27,8 @@
 use nalgebra::Vector3;
 use slotmap::SecondaryMap;
 
+use crate::checkpoint::exact::{vector_bits, vector_from_bits};
+use crate::checkpoint::slots::{restore_secondary, save_secondary};
 use crate::error::{ConfigError, Diagnosis};
 use crate::mesh::{validate, MeshIndex, VertexHandle};
 use crate::modifier::{Changes, Modifier, PopulationContext};
@@ -218,6 +220,34 @@ impl Lifecycle {
         run.solver
             .reset(run.system, run.state, changes)
             .map_err(Reset::Diverged)
+    }
+}
+
+/// A lifecycle as saved in a checkpoint.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct SavedLifecycle {
+    reference: Vec<(u64, [u64; 3])>,
+    events: Events,
+    reindexes: usize,
+}
+
+impl Lifecycle {
+    /// The saved form (checkpoints).
+    pub fn save(&self) -> SavedLifecycle {
+        SavedLifecycle {
+            reference: save_secondary(&self.reference, vector_bits),
+            events: self.events.clone(),
+            reindexes: self.reindexes,
+        }
+    }
+
+    /// The lifecycle `saved` describes.
+    pub fn restore(saved: SavedLifecycle) -> Self {
+        Self {
+            reference: restore_secondary(saved.reference, vector_from_bits),
+            events: saved.events,
+            reindexes: saved.reindexes,
+        }
     }
 }
 

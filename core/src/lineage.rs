@@ -9,6 +9,7 @@
 
 use slotmap::SecondaryMap;
 
+use crate::checkpoint::slots::{restore_secondary, save_secondary};
 use crate::mesh::{CellHandle, Mesh};
 
 /// Where a cell stands in the lineage.
@@ -73,6 +74,37 @@ impl Lineage {
     /// How many ids were handed out (the next cell gets this one).
     pub fn issued(&self) -> u32 {
         self.next_id
+    }
+}
+
+/// A lineage as saved in a checkpoint: the id counter and each cell's (key, id, parent,
+/// generation).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SavedLineage {
+    next_id: u32,
+    records: Vec<(u64, (u32, Option<u32>, u32))>,
+}
+
+impl Lineage {
+    /// The saved form (checkpoints).
+    pub fn save(&self) -> SavedLineage {
+        SavedLineage {
+            next_id: self.next_id,
+            records: save_secondary(&self.records, |r| (r.id, r.parent, r.generation)),
+        }
+    }
+
+    /// The lineage `saved` describes.
+    pub fn restore(saved: SavedLineage) -> Self {
+        let record = |(id, parent, generation)| CellRecord {
+            id,
+            parent,
+            generation,
+        };
+        Self {
+            next_id: saved.next_id,
+            records: restore_secondary(saved.records, record),
+        }
     }
 }
 

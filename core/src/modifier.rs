@@ -214,4 +214,19 @@ pub trait Modifier: Named + Send {
     fn requires(&self) -> &'static [MeshShape] {
         MeshShape::ANY
     }
+
+    /// What this modifier keeps between steps that its hooks read later (counters, schedules,
+    /// pending refusals), for a checkpoint; numbers as bits ([`crate::checkpoint::exact`]).
+    /// Default: nothing, right for a modifier whose randomness and decisions are a pure
+    /// function of (seed, step, stable cell id, population) and whose `setup` state is
+    /// rebuilt when the resumed run is built.
+    fn save_state(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+
+    /// Continues from a checkpoint with what [`Self::save_state`] returned (after `setup` ran
+    /// on the generated population). Default: nothing to restore.
+    fn restore_state(&mut self, _saved: serde_json::Value) -> Result<(), String> {
+        Ok(())
+    }
 }

@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 
 use slotmap::SecondaryMap;
 
+use crate::checkpoint::slots::{restore_secondary, save_secondary};
 use crate::lineage::Lineage;
 use crate::mesh::{CellHandle, Mesh, MeshIndex};
 
@@ -35,6 +36,24 @@ impl CellProperties {
     /// Whether any cell has property `name`.
     pub fn contains(&self, name: &str) -> bool {
         self.columns.contains_key(name)
+    }
+
+    /// The saved form (checkpoints): name → (cell key, value bits), in slot order.
+    pub fn save(&self) -> BTreeMap<String, Vec<(u64, u64)>> {
+        let column = |c: &SecondaryMap<CellHandle, f64>| save_secondary(c, |x| x.to_bits());
+        (self.columns.iter())
+            .map(|(name, c)| (name.clone(), column(c)))
+            .collect()
+    }
+
+    /// The properties `saved` describes.
+    pub fn restore(saved: BTreeMap<String, Vec<(u64, u64)>>) -> Self {
+        let columns = saved.into_iter();
+        Self {
+            columns: columns
+                .map(|(name, c)| (name, restore_secondary(c, f64::from_bits)))
+                .collect(),
+        }
     }
 }
 

@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+pub use crate::checkpoint::CheckpointSpec;
 use crate::error::ConfigError;
 use crate::params::Params;
 pub use crate::stability::StabilitySpec;
@@ -133,6 +134,9 @@ pub struct Scene {
     /// run before the ones in `analyses`.
     #[serde(default)]
     pub stability: Option<StabilitySpec>,
+    /// Checkpoints for `epivm run --resume` (absent: none), e.g. `checkpoint: (every: 100)`.
+    #[serde(default)]
+    pub checkpoint: Option<CheckpointSpec>,
 }
 
 fn default_output() -> PathBuf {
@@ -142,11 +146,19 @@ fn default_output() -> PathBuf {
 impl Scene {
     /// Parses a scene; the error gives line and column.
     pub fn from_ron(text: &str, origin: &str) -> Result<Self, ConfigError> {
+        // `energy_change: 1e-9` as well as `Some(1e-9)`: optional fields take the bare value.
         let scene: Scene = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
             .from_str(text)
             .map_err(|e| ConfigError::new(origin, format!("malformed scene: {e}")))?;
         scene.check_stopping_rule()?;
         scene.check_stability()?;
+        if scene.checkpoint.as_ref().is_some_and(|c| c.every == 0) {
+            return Err(ConfigError::new(
+                "checkpoint.every",
+                "must be at least 1 (steps between checkpoints); leave `checkpoint` out for none",
+            ));
+        }
         Ok(scene)
     }
 

@@ -24,7 +24,7 @@ use crate::solver::{Solver, SolverState, StepReport};
 use crate::stability::StabilityAnalysis;
 use crate::summary::Summary;
 use crate::system::System;
-use crate::writer::{Frame, Writer};
+use crate::writer::{check_output_files, Frame, Writer};
 
 /// Progress of a running simulation, for progress bars.
 #[derive(Clone, Debug)]
@@ -43,9 +43,9 @@ pub struct Progress {
     pub events: Vec<(String, usize)>,
 }
 
-struct ScheduledWriter {
-    writer: Box<dyn Writer>,
-    every: usize,
+pub(crate) struct ScheduledWriter {
+    pub(crate) writer: Box<dyn Writer>,
+    pub(crate) every: usize,
 }
 
 /// A fully built run, ready to go (nothing written yet).
@@ -58,17 +58,29 @@ pub struct Simulation {
     pub system: System,
     /// Positions, time and step count the solver advances.
     pub state: SolverState,
-    solver: Box<dyn Solver>,
-    modifiers: Vec<Box<dyn Modifier>>,
-    writers: Vec<ScheduledWriter>,
-    analyses: Vec<Box<dyn Analysis>>,
-    stop: StoppingRule,
+    pub(crate) solver: Box<dyn Solver>,
+    pub(crate) modifiers: Vec<Box<dyn Modifier>>,
+    pub(crate) writers: Vec<ScheduledWriter>,
+    pub(crate) analyses: Vec<Box<dyn Analysis>>,
+    pub(crate) stop: StoppingRule,
     /// Population changes between steps: re-index, re-set-up, solver reset, events.
-    lifecycle: Lifecycle,
+    pub(crate) lifecycle: Lifecycle,
     /// Cell arrays for the final frame from the analyses (e.g. the stability modes).
-    analysis_cell_data: CellData,
+    pub(crate) analysis_cell_data: CellData,
     /// The solver's inner iterations summed over the steps so far (`Summary::iterations`).
-    iterations: usize,
+    pub(crate) iterations: usize,
+    /// Set by [`Self::resume`]: the run continues from a checkpoint.
+    pub(crate) resumed: Option<Resumed>,
+    /// Stop (as if killed) after this step: [`Self::halt_after`].
+    pub(crate) halt_after: Option<usize>,
+}
+
+/// What a resumed run takes from its checkpoint when it starts.
+pub(crate) struct Resumed {
+    /// The last step's report.
+    pub(crate) last: StepReport,
+    /// Each writer's state, restored after its set-up.
+    pub(crate) writers: Vec<serde_json::Value>,
 }
 
 /// How a run ended.
@@ -147,7 +159,8 @@ impl Simulation {
                 writer,
                 every: spec.every,
             })
-            .collect();
+            .collect::<Vec<ScheduledWriter>>();
+        check_output_files(writers.iter().map(|w| w.writer.as_ref()))?;
         // The scene's `stability` field is shorthand for the `stability` analysis, run first.
         let mut analyses: Vec<Box<dyn Analysis>> = Vec::new();
         if let Some(spec) = &scene.stability {
@@ -175,6 +188,8 @@ impl Simulation {
             lifecycle,
             analysis_cell_data: Vec::new(),
             iterations: 0,
+            resumed: None,
+            halt_after: None,
         })
     }
 
@@ -229,18 +244,45 @@ impl Simulation {
     pub fn run(
         &mut self,
         output_dir: &Path,
-        mut progress: impl FnMut(&Progress),
+        progress: impl FnMut(&Progress),
     ) -> Result<Outcome, EpivmError> {
+        let outcome = self.run_until(output_dir, progress)?;
+        Ok(outcome.expect("no halt step was set"))
+    }
+
+    /// Stops the run after step `step` as a kill would (after that step's frames and
+    /// checkpoint, before anything else): [`Self::run_until`] then returns `None`. For testing
+    /// restarts (`epivm run --halt-after`).
+    pub fn halt_after(&mut self, step: usize) {
+        self.halt_after = Some(step);
+    }
+
+    /// [`Self::run`], or `None` when the run was halted ([`Self::halt_after`]): writers not
+    /// finished, no summary, as after a kill.
+    pub fn run_until(
+        &mut self,
+        output_dir: &Path,
+        mut progress: impl FnMut(&Progress),
+    ) -> Result<Option<Outcome>, EpivmError> {
         let start = Instant::now();
         std::fs::create_dir_all(output_dir).map_err(|e| EpivmError::io(output_dir, e))?;
         for w in &mut self.writers {
             w.writer.setup(output_dir)?;
         }
         let mut last = StepReport::default();
+        if let Some(resumed) = &mut self.resumed {
+            last = resumed.last.clone();
+            let states = std::mem::take(&mut resumed.writers);
+            for (w, state) in self.writers.iter_mut().zip(states) {
+                w.writer.restore_state(state)?;
+            }
+        }
         let mut converged = false;
-        let diagnosis = match self.relax(&mut last, &mut converged, &mut progress) {
+        let relaxed = self.relax(&mut last, &mut converged, output_dir, &mut progress);
+        let diagnosis = match relaxed {
             Ok(()) => None,
             Err(RunError::Diverged(d)) => Some(d),
+            Err(RunError::Halted) => return Ok(None),
             Err(RunError::Fatal(e)) => return Err(e),
         };
         let analysed = match diagnosis {
@@ -267,18 +309,22 @@ impl Simulation {
         for m in &mut self.modifiers {
             m.at_end(&context, &mut summary);
         }
-        Ok(Outcome { summary, diagnosis })
+        Ok(Some(Outcome { summary, diagnosis }))
     }
 
     fn relax(
         &mut self,
         last: &mut StepReport,
         converged: &mut bool,
+        output_dir: &Path,
         progress: &mut impl FnMut(&Progress),
     ) -> Result<(), RunError> {
-        self.system.restore(&mut self.state.positions, 0)?;
-        *last = self.solver.initialize(&mut self.system, &mut self.state)?;
-        self.write_frame(false)?;
+        // A resumed run starts where its checkpoint was taken: restored, measured, written.
+        if self.resumed.take().is_none() {
+            self.system.restore(&mut self.state.positions, 0)?;
+            *last = self.solver.initialize(&mut self.system, &mut self.state)?;
+            self.write_frame(false)?;
+        }
         while !*converged && self.state.step < self.stop.max_steps {
             let previous_energy = last.energy;
             *last = self.solver.step(&mut self.system, &mut self.state)?;
@@ -333,6 +379,13 @@ impl Simulation {
             if !*converged && self.writers.iter().any(|w| w.every > 0) {
                 self.population_from_state();
                 self.write_frame(false)?;
+            }
+            let every = self.scene.checkpoint.as_ref().map(|c| c.every);
+            if !*converged && every.is_some_and(|n| self.state.step % n == 0) {
+                self.write_checkpoint(output_dir, last)?;
+            }
+            if self.halt_after == Some(self.state.step) {
+                return Err(RunError::Halted);
             }
         }
         Ok(())
@@ -423,6 +476,8 @@ fn named(specs: &[ComponentSpec]) -> impl Iterator<Item = (&str, &ron::Value)> {
 
 enum RunError {
     Diverged(Diagnosis),
+    /// Stopped at the halt step, as if killed.
+    Halted,
     Fatal(EpivmError),
 }
 

@@ -2,6 +2,9 @@
 
 use nalgebra::Vector3;
 
+use serde::{Deserialize, Serialize};
+
+use crate::checkpoint::exact;
 use crate::error::Diagnosis;
 use crate::modifier::Changes;
 use crate::register::Named;
@@ -19,15 +22,20 @@ pub struct SolverState {
 }
 
 /// What one step achieved, measured at the state after the step.
-#[derive(Clone, Debug, Default)]
+/// Serialized with exact numbers (checkpoints).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct StepReport {
     /// Total energy.
+    #[serde(with = "exact")]
     pub energy: f64,
     /// Energy of each force, by name.
+    #[serde(with = "exact::named")]
     pub energy_terms: Vec<(String, f64)>,
     /// Largest vertex norm of the projected force.
+    #[serde(with = "exact")]
     pub max_force: f64,
     /// The time step actually taken.
+    #[serde(with = "exact")]
     pub dt: f64,
     /// Attempts rejected and retried with a smaller step during this step.
     pub rejected: usize,
@@ -66,5 +74,27 @@ pub trait Solver: Named + Send {
         _changes: &Changes,
     ) -> Result<StepReport, Diagnosis> {
         self.initialize(system, state)
+    }
+
+    /// What this solver keeps between steps (memories, velocities, step sizes, trust radius),
+    /// for a checkpoint; numbers as bits ([`crate::checkpoint::exact`]). Default: nothing.
+    /// Anything cached at the current state that a step reads (energy, force) need not be
+    /// saved: [`Self::restore_state`] may measure it again at the same positions.
+    fn save_state(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+
+    /// Continues from a checkpoint: `saved` is what [`Self::save_state`] returned, `system` is
+    /// set up and `state` holds the checkpoint's positions, step and time. Default (a solver
+    /// that keeps nothing between steps): `initialize`, which measures the state again.
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        _saved: serde_json::Value,
+    ) -> Result<(), String> {
+        self.initialize(system, state)
+            .map(drop)
+            .map_err(|d| d.to_string())
     }
 }

@@ -2,18 +2,18 @@
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The events of one kind: their number and the step at which each happened (a step appears
 /// once per event, so `steps.len() == count`).
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct EventRecord {
     /// Number of events.
     pub count: usize,
     /// The step of each event, in order.
     pub steps: Vec<usize>,
     /// The cells involved (dense index when recorded), where the recorder names them.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub cells: Vec<usize>,
 }
 

@@ -46,6 +46,8 @@ use std::path::PathBuf;
 pub mod atomic;
 /// Conversion of a simulation frame into a polyhedral frame with cell data.
 pub mod frame;
+/// Temporary files of killed writes, removed when their process is gone.
+pub mod leftovers;
 /// The model-independent snapshot type (`PolyhedralFrame`) and its validation.
 pub mod polyhedra;
 /// ParaView time-series collections (`.series` JSON and `.pvd` XML), rewritten atomically.

@@ -117,6 +117,12 @@ impl TimeSeries {
         &self.entries
     }
 
+    /// Continues a collection whose datasets so far are `entries` (a resumed run's, from its
+    /// checkpoint); the file is rewritten with the next entry.
+    pub fn resume_with(&mut self, entries: Vec<Entry>) {
+        self.entries = entries;
+    }
+
     /// The folder that listed files are relative to.
     pub fn folder(&self) -> &Path {
         match self.path.parent() {

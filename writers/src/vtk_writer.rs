@@ -13,7 +13,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::frame::polyhedral_frame;
-use crate::pvd::TimeSeries;
+use crate::pvd::{Entry, TimeSeries};
 use crate::vtk_legacy::{write_legacy, LegacyOptions};
 use crate::vtu::write_vtu;
 
@@ -111,6 +111,39 @@ impl Writer for VtkWriter {
         let series = self.series.as_mut().expect("setup() runs first");
         series.add(frame.time, &name).map_err(|e| io(&path, e))?;
         self.last_step = Some(frame.step);
+        Ok(())
+    }
+
+    fn output_files(&self) -> Vec<(&'static str, String)> {
+        let collection = self.collection_path();
+        let name = collection
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned());
+        let frames = self.file_name(0).replace("0000000", "*");
+        vec![("prefix", name.unwrap_or_default()), ("prefix", frames)]
+    }
+
+    fn save_state(&self) -> serde_json::Value {
+        let entries = self.series.as_ref().map_or(&[][..], |s| s.entries());
+        let entries = entries.iter().map(|e| (e.time.to_bits(), e.file.clone()));
+        serde_json::json!({
+            "entries": entries.collect::<Vec<_>>(),
+            "last_step": self.last_step,
+        })
+    }
+
+    fn restore_state(&mut self, saved: serde_json::Value) -> Result<(), EpivmError> {
+        let path = self.collection_path();
+        let bad = |e: serde_json::Error| io(&path, format!("checkpoint of the vtk writer: {e}"));
+        let entries: Vec<(u64, String)> =
+            serde_json::from_value(saved["entries"].clone()).map_err(bad)?;
+        self.last_step = serde_json::from_value(saved["last_step"].clone()).map_err(bad)?;
+        let entries = entries.into_iter().map(|(time, file)| Entry {
+            time: f64::from_bits(time),
+            file,
+        });
+        let series = self.series.as_mut().expect("setup() runs first");
+        series.resume_with(entries.collect());
         Ok(())
     }
 }

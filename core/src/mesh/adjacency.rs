@@ -15,8 +15,8 @@ use super::storage::{Mesh, Vertex};
 /// Face → cells and vertex → faces of a mesh, kept current by the mesh's mutators.
 #[derive(Clone, Debug, Default)]
 pub struct Adjacency {
-    face_cells: SecondaryMap<FaceHandle, Vec<CellHandle>>,
-    vertex_faces: SecondaryMap<VertexHandle, Vec<FaceHandle>>,
+    pub(super) face_cells: SecondaryMap<FaceHandle, Vec<CellHandle>>,
+    pub(super) vertex_faces: SecondaryMap<VertexHandle, Vec<FaceHandle>>,
 }
 
 impl Adjacency {

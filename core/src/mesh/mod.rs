@@ -15,6 +15,8 @@ pub mod mutate;
 pub mod neighbours;
 /// A region of cells copied into a mesh of its own (local validity checks).
 pub mod region;
+/// The exact saved form of a mesh (checkpoints): handles, free slots and adjacency order.
+pub mod saved;
 /// Slot-map storage of vertices, faces and cells ("Set + Handle").
 pub mod storage;
 /// The T1 transition (neighbour exchange) of a monolayer, in both sheets at once.
@@ -27,6 +29,7 @@ pub use handles::{CellHandle, FaceHandle, VertexHandle};
 pub use index::{MeshIndex, NO_CELL, NO_TWIN};
 pub use mutate::MeshEditError;
 pub use neighbours::{cell_sides, defect_cells, NeighbourGraph};
+pub use saved::SavedMesh;
 pub use storage::{Cell, Face, FaceKind, Mesh, OrientedFace, Side, Vertex};
 pub use t1::{t1_transition, T1Lengths, T1Outcome, T1Refusal};
 pub use validity::{

@@ -14,6 +14,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
+use epivm_core::checkpoint::{handle_bits, handle_from_bits, load_value, save_value};
 use epivm_core::mesh::{t1_transition, T1Lengths, T1Refusal};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
@@ -79,6 +80,30 @@ impl T1Transitions {
     }
 }
 
+/// Every name [`reason`] gives (a checkpoint's counts are read back through it).
+const REASONS: [&str; 11] = [
+    "not_monolayer",
+    "not_an_apical_edge",
+    "boundary_edge",
+    "boundary_vertex",
+    "rosette",
+    "triangle",
+    "same_cell",
+    "already_neighbours",
+    "would_invert",
+    "bad_length",
+    "malformed",
+];
+
+/// What the modifier keeps between steps (checkpoints): the edges refused last time (reported
+/// once while they persist) and the counts for the summary.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedT1 {
+    refused_last: Vec<(u64, u64)>,
+    performed: usize,
+    refusals: Vec<(String, usize)>,
+}
+
 /// A short name of a refusal, for the summary.
 fn reason(refusal: &T1Refusal) -> &'static str {
     match refusal {
@@ -140,6 +165,36 @@ impl Modifier for T1Transitions {
         }
         self.refused_last = refused_now;
         Ok(changes)
+    }
+
+    fn save_state(&self) -> serde_json::Value {
+        let key = handle_bits::<VertexHandle>;
+        save_value(&SavedT1 {
+            refused_last: self
+                .refused_last
+                .iter()
+                .map(|(p, q)| (key(p), key(q)))
+                .collect(),
+            performed: self.performed,
+            refusals: (self.refusals.iter())
+                .map(|(r, n)| (r.to_string(), *n))
+                .collect(),
+        })
+    }
+
+    fn restore_state(&mut self, saved: serde_json::Value) -> Result<(), String> {
+        let saved: SavedT1 = load_value(saved)?;
+        let handle = handle_from_bits::<VertexHandle>;
+        let edges = saved.refused_last.into_iter();
+        self.refused_last = edges.map(|(p, q)| (handle(p), handle(q))).collect();
+        self.performed = saved.performed;
+        self.refusals.clear();
+        for (name, count) in saved.refusals {
+            let known = REASONS.iter().find(|r| **r == name);
+            let name = known.ok_or(format!("unknown refusal reason `{name}`"))?;
+            self.refusals.insert(name, count);
+        }
+        Ok(())
     }
 
     fn at_end(&mut self, _context: &StepContext, summary: &mut Summary) {

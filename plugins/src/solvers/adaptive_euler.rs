@@ -15,6 +15,8 @@
 //! restoration, new inverted face) is retried from x with a smaller step; below `dt_min` the run
 //! stops with a diagnosis.
 
+use super::overdamped_euler::SavedEuler;
+use epivm_core::checkpoint::{load_value, save_value};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -124,6 +126,22 @@ fn local_error(dt: f64, f0: &[V3], f1: &[V3]) -> f64 {
 // memory but the current measurement, and the time step it reached is kept (one too long after
 // the change is rejected and shortened as at any step).
 impl Solver for AdaptiveEuler {
+    fn save_state(&self) -> serde_json::Value {
+        save_value(&SavedEuler { dt: self.dt })
+    }
+
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<(), String> {
+        let saved: SavedEuler = load_value(saved)?;
+        self.initialize(system, state).map_err(|d| d.to_string())?;
+        self.dt = saved.dt;
+        Ok(())
+    }
+
     fn initialize(
         &mut self,
         system: &mut System,

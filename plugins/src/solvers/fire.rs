@@ -12,6 +12,7 @@
 //! restoration or inverting a face is retried from the last accepted state with half the Δt,
 //! v = 0 and α = `alpha_start`; below `dt_stop` the run stops. `time` counts iterations.
 
+use epivm_core::checkpoint::{exact, load_value, save_value};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -165,6 +166,35 @@ impl Fire {
 }
 
 impl Solver for Fire {
+    fn save_state(&self) -> serde_json::Value {
+        save_value(&SavedFire {
+            dt: self.dt,
+            alpha: self.alpha,
+            velocity: self.velocity.clone(),
+            iteration: self.iteration,
+            downhill: self.downhill,
+            uphill: self.uphill,
+            uphill_rise: self.uphill_rise,
+        })
+    }
+
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<(), String> {
+        let s: SavedFire = load_value(saved)?;
+        self.initialize(system, state).map_err(|d| d.to_string())?;
+        if s.velocity.len() != state.positions.len() {
+            return Err("saved velocities do not match the vertices".into());
+        }
+        (self.dt, self.alpha, self.velocity) = (s.dt, s.alpha, s.velocity);
+        (self.iteration, self.downhill, self.uphill) = (s.iteration, s.downhill, s.uphill);
+        self.uphill_rise = s.uphill_rise;
+        Ok(())
+    }
+
     fn initialize(
         &mut self,
         system: &mut System,
@@ -249,6 +279,22 @@ impl FromParams for Fire {
 }
 
 epivm_core::register!(Solver, Fire, "fire", "FIRE 2.0 minimiser (inertial, semi-implicit Euler) with projected velocities and step rejection");
+
+/// What FIRE keeps between steps (checkpoints).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedFire {
+    #[serde(with = "exact")]
+    dt: f64,
+    #[serde(with = "exact")]
+    alpha: f64,
+    #[serde(with = "exact::vectors")]
+    velocity: Vec<V3>,
+    iteration: usize,
+    downhill: usize,
+    uphill: usize,
+    #[serde(with = "exact")]
+    uphill_rise: f64,
+}
 
 #[cfg(test)]
 mod tests {

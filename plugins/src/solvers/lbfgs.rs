@@ -13,6 +13,7 @@
 
 use std::collections::VecDeque;
 
+use epivm_core::checkpoint::{exact, load_value, save_value};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -180,6 +181,44 @@ impl Lbfgs {
 }
 
 impl Solver for Lbfgs {
+    fn save_state(&self) -> serde_json::Value {
+        let pairs = self.pairs.iter();
+        save_value(&SavedLbfgs {
+            gamma: self.gamma,
+            pairs: pairs
+                .map(|p| SavedPair {
+                    s: p.s.clone(),
+                    y: p.y.clone(),
+                    rho: p.rho,
+                })
+                .collect(),
+        })
+    }
+
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<(), String> {
+        let saved: SavedLbfgs = load_value(saved)?;
+        self.initialize(system, state).map_err(|d| d.to_string())?;
+        let n = state.positions.len();
+        if saved.pairs.iter().any(|p| p.s.len() != n || p.y.len() != n) {
+            return Err("saved curvature pairs do not match the vertices".into());
+        }
+        self.gamma = saved.gamma;
+        let pairs = saved.pairs.into_iter();
+        self.pairs = pairs
+            .map(|p| Pair {
+                s: p.s,
+                y: p.y,
+                rho: p.rho,
+            })
+            .collect();
+        Ok(())
+    }
+
     fn initialize(
         &mut self,
         system: &mut System,
@@ -247,6 +286,24 @@ impl FromParams for Lbfgs {
 }
 
 epivm_core::register!(Solver, Lbfgs, "lbfgs", "limited-memory BFGS on the constraint manifold: projected two-loop direction, Armijo backtracking with restoration");
+
+/// What L-BFGS keeps between steps (checkpoints): its memory and the scale of H₀.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedLbfgs {
+    #[serde(with = "exact")]
+    gamma: f64,
+    pairs: Vec<SavedPair>,
+}
+
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedPair {
+    #[serde(with = "exact::vectors")]
+    s: Vec<V3>,
+    #[serde(with = "exact::vectors")]
+    y: Vec<V3>,
+    #[serde(with = "exact")]
+    rho: f64,
+}
 
 #[cfg(test)]
 mod tests {

@@ -11,6 +11,7 @@
 //! The lowest eigenvalues of H at the end are the scene's `stability` analysis, not the solver's
 //! (`modes` is kept only to say so). `iterations` in the summary counts the CG iterations.
 
+use epivm_core::checkpoint::{exact, load_value, save_value};
 use epivm_core::geometry::quality::first_inverted_face;
 use epivm_core::hessian::TangentHessian;
 use epivm_core::prelude::*;
@@ -148,6 +149,24 @@ impl Newton {
 }
 
 impl Solver for Newton {
+    fn save_state(&self) -> serde_json::Value {
+        save_value(&SavedNewton {
+            radius: self.radius,
+        })
+    }
+
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<(), String> {
+        let saved: SavedNewton = load_value(saved)?;
+        self.initialize(system, state).map_err(|d| d.to_string())?;
+        self.radius = saved.radius;
+        Ok(())
+    }
+
     fn initialize(
         &mut self,
         system: &mut System,
@@ -284,6 +303,14 @@ impl FromParams for Newton {
 }
 
 epivm_core::register!(Solver, Newton, "newton", "trust-region Newton-Krylov on the constraint manifold (Steihaug CG on finite-difference Hessian products, escapes saddles)");
+
+/// What Newton keeps between steps (checkpoints): the trust radius (the Hessian is measured
+/// again at the restored state).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedNewton {
+    #[serde(with = "exact")]
+    radius: f64,
+}
 
 #[cfg(test)]
 mod tests {

@@ -4,6 +4,7 @@
 //! retried with half the step; the step grows back towards `dt` after accepted steps. A run
 //! whose step shrinks below `dt_min` stops with the last diagnosis.
 
+use epivm_core::checkpoint::{exact, load_value, save_value};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -56,6 +57,22 @@ impl OverdampedEuler {
 // memory but the current measurement, and the time step it reached is kept (one too long after
 // the change is rejected and shortened as at any step).
 impl Solver for OverdampedEuler {
+    fn save_state(&self) -> serde_json::Value {
+        save_value(&SavedEuler { dt: self.dt })
+    }
+
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<(), String> {
+        let saved: SavedEuler = load_value(saved)?;
+        self.initialize(system, state).map_err(|d| d.to_string())?;
+        self.dt = saved.dt;
+        Ok(())
+    }
+
     fn initialize(
         &mut self,
         system: &mut System,
@@ -115,3 +132,9 @@ impl FromParams for OverdampedEuler {
 }
 
 epivm_core::register!(Solver, OverdampedEuler, "overdamped_euler", "forward Euler on dx/dt = projected force (the paper's method) with step rejection and recovery");
+/// What the explicit Euler solvers keep between steps: the step they reached.
+#[derive(serde::Serialize, serde::Deserialize)]
+pub(crate) struct SavedEuler {
+    #[serde(with = "exact")]
+    pub(crate) dt: f64,
+}
