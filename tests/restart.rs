@@ -40,7 +40,9 @@ fn t1_scene(out: &Path) -> String {
     )
 }
 
-/// A small plate relaxed by FIRE (velocities, α and Δt are solver state), no topology change.
+/// A small plate relaxed by FIRE (velocities, α and Δt are solver state), no topology change,
+/// with the modifiers that keep state between steps: a Γ schedule (the value applied), the
+/// collapse detector (flags, events, smallest fractions) and self-contact (check counts).
 fn fire_scene(out: &Path) -> String {
     format!(
         r#"Scene(
@@ -52,6 +54,11 @@ fn fire_scene(out: &Path) -> String {
     forces: [(name: "surface_tension")],
     constraints: [(name: "volume_constraint")],
     boundary_conditions: [(name: "orthogonal_boundary")],
+    modifiers: [
+        (name: "gamma_schedule", params: (knots: [(0.0, 1.0), (40.0, 1.3)])),
+        (name: "collapse_detector", params: (area_fraction: 0.97, action: "continue")),
+        (name: "self_contact", params: (every: 5, action: "continue")),
+    ],
     solver: (name: "fire", stop: (max_force: 1e-12, max_steps: 300)),
     writers: [(name: "vtk", every: 20)],
 )"#,
@@ -237,7 +244,11 @@ fn a_run_with_t1_transitions_killed_at_five_random_points_resumes_bitwise() {
 
 #[test]
 fn a_fire_run_killed_at_five_random_points_resumes_bitwise() {
-    kill_and_resume("fire", fire_scene, (7, 300));
+    let events = kill_and_resume("fire", fire_scene, (7, 300));
+    assert!(
+        events["membrane_collapse"]["count"].as_u64() >= Some(1),
+        "{events}"
+    );
 }
 
 fn refused(args: &[&std::ffi::OsStr]) -> String {

@@ -141,7 +141,7 @@ mod tests {
 
     #[test]
     fn a_restored_slot_map_hands_out_the_same_keys_in_the_same_order() {
-        let mut map: SlotMap<K, i32> = SlotMap::new();
+        let mut map: SlotMap<K, i32> = SlotMap::with_key();
         let keys: Vec<K> = (0..10).map(|i| map.insert(i)).collect();
         // Removals out of index order, a reuse, more removals: a free list no rebuild in index
         // order reproduces.
@@ -166,9 +166,9 @@ mod tests {
 
     #[test]
     fn an_empty_or_full_map_round_trips() {
-        let empty: SlotMap<K, i32> = SlotMap::new();
+        let empty: SlotMap<K, i32> = SlotMap::with_key();
         assert_eq!(roundtrip(&empty).len(), 0);
-        let mut full: SlotMap<K, i32> = SlotMap::new();
+        let mut full: SlotMap<K, i32> = SlotMap::with_key();
         let k = full.insert(1);
         full.remove(k);
         let mut copy = roundtrip(&full);

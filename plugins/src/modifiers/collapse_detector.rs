@@ -8,6 +8,7 @@
 //! the smallest apical and basal A/A0 over cells and steps go to `min_apical_area_fraction`,
 //! `min_basal_area_fraction`; the flag `collapsed` goes to VTK cell data; `action: "stop"` ends the run with a diagnosis.
 
+use epivm_core::checkpoint::{load_value, save_value};
 use epivm_core::geometry::area;
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
@@ -197,6 +198,42 @@ impl Modifier for CollapseDetector {
         Ok(())
     }
 
+    fn save_state(&self) -> serde_json::Value {
+        let events = self.events.iter();
+        save_value(&SavedCollapse {
+            initial_areas: (self.initial_areas.iter())
+                .map(|a| a.map(f64::to_bits))
+                .collect(),
+            min_edge: self.min_edge,
+            flagged: self.flagged.clone(),
+            events: events
+                .map(|e| (e.name.to_owned(), e.step, e.cells.clone()))
+                .collect(),
+            min_fractions: self.min_fractions.map(f64::to_bits),
+        })
+    }
+
+    fn restore_state(&mut self, saved: serde_json::Value) -> Result<(), String> {
+        let s: SavedCollapse = load_value(saved)?;
+        self.initial_areas = s
+            .initial_areas
+            .iter()
+            .map(|a| a.map(f64::from_bits))
+            .collect();
+        self.min_edge = s.min_edge;
+        self.flagged = s.flagged;
+        self.min_fractions = s.min_fractions.map(f64::from_bits);
+        self.events.clear();
+        for (name, step, cells) in s.events {
+            let name = ["membrane_collapse", "short_edge"]
+                .into_iter()
+                .find(|n| *n == name)
+                .ok_or(format!("unknown event `{name}`"))?;
+            self.events.push(Event { name, step, cells });
+        }
+        Ok(())
+    }
+
     fn cell_data(&self, context: &StepContext) -> CellData {
         let flags = (0..context.index.cell_count())
             .map(|c| {
@@ -229,6 +266,18 @@ impl Modifier for CollapseDetector {
             }
         }
     }
+}
+
+/// What the detector keeps between steps (checkpoints): its reference areas and edge scale,
+/// the cells flagged, the events and the smallest area fractions so far.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedCollapse {
+    initial_areas: Vec<[u64; 2]>,
+    #[serde(with = "epivm_core::checkpoint::exact")]
+    min_edge: f64,
+    flagged: Vec<u8>,
+    events: Vec<(String, usize, Vec<usize>)>,
+    min_fractions: [u64; 2],
 }
 
 impl FromParams for CollapseDetector {

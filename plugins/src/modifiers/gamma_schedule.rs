@@ -14,6 +14,7 @@
 //! neither is given. It is kept by cell handle, so it survives topology changes; cells created
 //! later are not in it.
 
+use epivm_core::checkpoint::{handle_bits, handle_from_bits, load_value, save_value};
 use epivm_core::geometry::cell_vertex_mean;
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
@@ -187,6 +188,30 @@ impl Modifier for GammaSchedule {
         let last = self.knots.last().map_or(0.0, |k| k.0);
         self.clock_at(step, time) < last
     }
+
+    fn save_state(&self) -> serde_json::Value {
+        let cells = self.cells.iter().map(handle_bits).collect();
+        save_value(&SavedSchedule {
+            applied: self.applied,
+            cells,
+        })
+    }
+
+    fn restore_state(&mut self, saved: serde_json::Value) -> Result<(), String> {
+        let saved: SavedSchedule = load_value(saved)?;
+        self.applied = saved.applied;
+        self.cells = saved.cells.into_iter().map(handle_from_bits).collect();
+        Ok(())
+    }
+}
+
+/// What the schedule keeps between steps (checkpoints): the value it applied last and its
+/// cells (those removed since set-up are gone).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedSchedule {
+    #[serde(with = "epivm_core::checkpoint::exact")]
+    applied: f64,
+    cells: Vec<u64>,
 }
 
 impl FromParams for GammaSchedule {

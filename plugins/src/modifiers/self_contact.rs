@@ -9,6 +9,7 @@
 //! contact; `"continue"` only reports. Summary: `self_contact_pairs` (at the last check),
 //! `first_self_contact_step` (absent if none), `self_contact_checks`.
 
+use epivm_core::checkpoint::load_value;
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -85,6 +86,15 @@ impl Modifier for SelfContact {
             }),
             _ => Ok(()),
         }
+    }
+
+    fn save_state(&self) -> serde_json::Value {
+        serde_json::json!([self.checks, self.last_pairs, self.first_step])
+    }
+
+    fn restore_state(&mut self, saved: serde_json::Value) -> Result<(), String> {
+        (self.checks, self.last_pairs, self.first_step) = load_value(saved)?;
+        Ok(())
     }
 
     fn at_end(&mut self, context: &StepContext, summary: &mut Summary) {
