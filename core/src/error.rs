@@ -87,6 +87,35 @@ pub enum Diagnosis {
     /// The Gram matrix of the constraint gradients is not positive definite.
     #[error("the constraint system is singular (dependent or degenerate constraints): {0}")]
     SingularConstraints(String),
+    /// A trial step was rejected for a reason other than an energy rise (e.g. a trust-region
+    /// step that lowered the energy far less than its model predicted).
+    #[error("step {step} rejected: {reason}")]
+    Rejected {
+        /// Why, in one line.
+        reason: String,
+        /// The step being attempted.
+        step: usize,
+    },
+    /// A line search (L-BFGS) halved its step below the smallest length it tries.
+    #[error("the line search found no acceptable step longer than {length:.1e} at step {step}; last problem: {last}")]
+    LineSearchFailed {
+        /// The shortest step length tried.
+        length: f64,
+        /// The step being attempted.
+        step: usize,
+        /// Why the last trial was rejected.
+        last: Box<Diagnosis>,
+    },
+    /// A trust region (Newton) shrank after repeated rejections.
+    #[error("the trust radius shrank to {radius:.1e} after repeated rejections at step {step}; last problem: {last}")]
+    TrustRegionCollapse {
+        /// The radius reached.
+        radius: f64,
+        /// The step being attempted.
+        step: usize,
+        /// Why the last trial was rejected.
+        last: Box<Diagnosis>,
+    },
     /// Rejections shrank the step below its minimum.
     #[error("time step shrank below {dt_min:.1e} after repeated rejections at step {step}; last problem: {last}")]
     StepCollapse {

@@ -12,6 +12,7 @@ use crate::force::Force;
 use crate::generator::Generator;
 use crate::modifier::Modifier;
 use crate::params::{param_specs, AcceptedField, ParamSpec, Params};
+use crate::scene::ComponentSpec;
 use crate::solver::Solver;
 use crate::writer::Writer;
 
@@ -211,4 +212,22 @@ pub fn all_plugins() -> Vec<PluginInfo> {
     all.extend(infos::<dyn Writer>());
     all.extend(infos::<dyn Analysis>());
     all
+}
+
+/// Builds the plugins of kind `T` a scene lists under `field` (`forces`, `writers`, ...) from
+/// their (name, params); errors name `field[i].name` or `field[i].params`.
+pub(crate) fn build_all<'a, T: Registered + ?Sized>(
+    field: &str,
+    specs: impl IntoIterator<Item = (&'a str, &'a ron::Value)>,
+) -> Result<Vec<Box<T>>, ConfigError> {
+    let build = |(i, (name, params)): (usize, (&str, &ron::Value))| {
+        let params = Params::new(params.clone(), format!("{field}[{i}].params"));
+        build::<T>(name, &params, &format!("{field}[{i}].name"))
+    };
+    specs.into_iter().enumerate().map(build).collect()
+}
+
+/// The (name, params) of each component spec.
+pub(crate) fn named(specs: &[ComponentSpec]) -> impl Iterator<Item = (&str, &ron::Value)> {
+    specs.iter().map(|s| (s.name.as_str(), &s.params))
 }

@@ -18,7 +18,7 @@ use crate::mesh::{validate, MeshIndex};
 use crate::modifier::{CellData, Modifier, StepContext};
 use crate::params::Params;
 use crate::population::Population;
-use crate::registry::{self, Registered};
+use crate::registry::{self, build_all, named};
 use crate::scene::{ComponentSpec, Scene, StoppingRule};
 use crate::solver::{Solver, SolverState, StepReport};
 use crate::stability::StabilityAnalysis;
@@ -128,9 +128,16 @@ impl Simulation {
         for modifier in &mut modifiers {
             modifier.setup(&mut population)?;
         }
-        for condition in conditions {
+        // Where each constraint comes from in the scene, for errors.
+        let mut constraint_fields: Vec<String> = (0..constraints.len())
+            .map(|i| format!("constraints[{i}].name"))
+            .collect();
+        for (i, condition) in conditions.into_iter().enumerate() {
             match *condition {
-                BoundaryCondition::Constraint(c) => constraints.push(c),
+                BoundaryCondition::Constraint(c) => {
+                    constraints.push(c);
+                    constraint_fields.push(format!("boundary_conditions[{i}].name"));
+                }
                 BoundaryCondition::Force(f) => forces.push(f),
             }
         }
@@ -145,6 +152,7 @@ impl Simulation {
         let mut system = System::new(index, forces, constraints);
         system.setup(&population, &positions)?;
         system.initial_positions(&mut positions);
+        system.check_independent(&positions, &constraint_fields)?;
 
         let solver = registry::build::<dyn Solver>(
             &scene.solver.name,
@@ -269,7 +277,12 @@ impl Simulation {
         for w in &mut self.writers {
             w.writer.setup(output_dir)?;
         }
-        let mut last = StepReport::default();
+        // Not a number until the first state is measured: a run diverging there reports null.
+        let mut last = StepReport {
+            energy: f64::NAN,
+            max_force: f64::NAN,
+            ..StepReport::default()
+        };
         if let Some(resumed) = &mut self.resumed {
             last = resumed.last.clone();
             let states = std::mem::take(&mut resumed.writers);
@@ -454,24 +467,6 @@ impl Simulation {
         self.modifiers.push(modifier);
         Ok(())
     }
-}
-
-/// Builds the plugins of kind `T` a scene lists under `field` (`forces`, `writers`, ...) from
-/// their (name, params); errors name `field[i].name` or `field[i].params`.
-fn build_all<'a, T: Registered + ?Sized>(
-    field: &str,
-    specs: impl IntoIterator<Item = (&'a str, &'a ron::Value)>,
-) -> Result<Vec<Box<T>>, ConfigError> {
-    let build = |(i, (name, params)): (usize, (&str, &ron::Value))| {
-        let params = Params::new(params.clone(), format!("{field}[{i}].params"));
-        registry::build::<T>(name, &params, &format!("{field}[{i}].name"))
-    };
-    specs.into_iter().enumerate().map(build).collect()
-}
-
-/// The (name, params) of each component spec.
-fn named(specs: &[ComponentSpec]) -> impl Iterator<Item = (&str, &ron::Value)> {
-    specs.iter().map(|s| (s.name.as_str(), &s.params))
 }
 
 enum RunError {

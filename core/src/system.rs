@@ -223,6 +223,48 @@ impl System {
         Ok(force)
     }
 
+    /// Refuses constraints that depend on each other at `x` or on the way onto them (a restore
+    /// from `x` is tried on a copy): the error names the first dependent one by its scene field
+    /// (`fields[i]` for constraint i).
+    pub fn check_independent(&mut self, x: &[V3], fields: &[String]) -> Result<(), ConfigError> {
+        let mut trial = x.to_vec();
+        let dependent = match self.first_dependent_constraint(x) {
+            Some(i) => Some(i),
+            None => match self.restore(&mut trial, 0) {
+                Err(Diagnosis::SingularConstraints(_)) => self.first_dependent_constraint(&trial),
+                _ => None,
+            },
+        };
+        let Some(i) = dependent else { return Ok(()) };
+        let message = "depends on the constraints before it (given twice, or a second condition \
+                       on what another one fixes): the constraint system is singular; remove one";
+        Err(ConfigError::new(
+            fields.get(i).map_or("constraints", |f| f),
+            message,
+        ))
+    }
+
+    /// The first constraint (scene order) whose rows depend on those before it at `x`: the
+    /// constraint system is singular from it on (e.g. a constraint given twice, or two surfaces
+    /// for one mid-plane). `None` when the whole system is regular at `x`.
+    pub fn first_dependent_constraint(&self, x: &[V3]) -> Option<usize> {
+        let regular = |rows: &ConstraintRows| {
+            rows.is_empty() || GramSolver::default().factorize(rows).is_ok()
+        };
+        if regular(&self.constraint_rows(x).0) {
+            return None;
+        }
+        let config = self.config(x);
+        let mut rows = ConstraintRows::new();
+        for (i, constraint) in self.constraints.iter().enumerate() {
+            constraint.evaluate(&config, &mut rows);
+            if !regular(&rows) {
+                return Some(i);
+            }
+        }
+        None
+    }
+
     /// Restores every constraint by minimum-norm Newton steps x ← x − Jᵀ G⁻¹ g.
     /// Returns the worst residual left (within tolerance) or a drift diagnosis.
     pub fn restore(&mut self, x: &mut [V3], step: usize) -> Result<Option<Residual>, Diagnosis> {

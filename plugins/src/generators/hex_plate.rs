@@ -55,6 +55,9 @@ fn one() -> f64 {
     1.0
 }
 
+/// The tallest cells a plate may have, in units of their edge (see `validate`).
+const MAX_ASPECT: f64 = 1e6;
+
 impl HexPlate {
     /// An unperturbed plate with Γa = Γb = `gamma` and Γl = 1.
     pub fn new(nx: i64, ny: i64, gamma: f64) -> Self {
@@ -103,6 +106,21 @@ impl HexPlate {
             params,
             [self.gamma_apical, self.gamma_basal, self.gamma_lateral],
         )?;
+        // h/s = 1/(ζ s³) = 9(Γa+Γb)/(2ζΓl): beyond 10⁶ the prisms are needles whose volumes
+        // and areas lose every digit in f64 (at Γa = 1e308 they are not even finite).
+        let s = self.reference_edge();
+        let aspect = 1.0 / (ZETA * s * s * s);
+        if !(aspect.is_finite() && aspect <= MAX_ASPECT) {
+            return Err(params.error(
+                "gamma_apical",
+                format!(
+                    "(gamma_apical + gamma_basal) / gamma_lateral = {:.3e} makes cells {aspect:.3e} \
+                     times taller than their edge (at most {MAX_ASPECT:e}): lower gamma_apical \
+                     and gamma_basal or raise gamma_lateral",
+                    (self.gamma_apical + self.gamma_basal) / self.gamma_lateral
+                ),
+            ));
+        }
         params.require_non_negative("noise", self.noise)?;
         if self.noise >= 0.25 {
             return Err(params.error(

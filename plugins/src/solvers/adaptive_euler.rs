@@ -16,7 +16,7 @@
 //! stops with a diagnosis.
 
 use super::overdamped_euler::SavedEuler;
-use epivm_core::checkpoint::{load_value, save_value};
+use epivm_core::checkpoint::save_value;
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -136,9 +136,7 @@ impl Solver for AdaptiveEuler {
         state: &mut SolverState,
         saved: serde_json::Value,
     ) -> Result<(), String> {
-        let saved: SavedEuler = load_value(saved)?;
-        self.initialize(system, state).map_err(|d| d.to_string())?;
-        self.dt = saved.dt;
+        self.dt = SavedEuler::restore(self, system, state, saved)?;
         Ok(())
     }
 

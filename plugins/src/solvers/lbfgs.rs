@@ -172,8 +172,8 @@ impl Lbfgs {
             *backtracks += 1;
             a *= 0.5;
         }
-        Err(Diagnosis::StepCollapse {
-            dt_min: 2.0 * a * max_norm(d),
+        Err(Diagnosis::LineSearchFailed {
+            length: 2.0 * a * max_norm(d),
             step,
             last: Box::new(last),
         })

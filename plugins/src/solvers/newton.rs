@@ -257,10 +257,7 @@ impl Solver for Newton {
                     self.radius = (2.0 * self.radius).min(p.max_radius);
                 }
                 if ratio < p.accept_ratio {
-                    last = Diagnosis::EnergyRose {
-                        rise: -actual,
-                        step,
-                    };
+                    last = poor_decrease(actual, predicted, step);
                     continue;
                 }
             } else if actual < -noise {
@@ -273,8 +270,11 @@ impl Solver for Newton {
             }
             let next = Self::measure(system, &trial, step)?;
             if at_round_off && max_norm(next.hessian.gradient()) >= max_norm(&g) {
-                last = Diagnosis::EnergyRose {
-                    rise: -actual,
+                last = Diagnosis::Rejected {
+                    reason: format!(
+                        "at round-off level (energy change {actual:.3e}) the step did not \
+                         lower the largest force"
+                    ),
                     step,
                 };
                 self.radius = 0.25 * length.max(f64::MIN_POSITIVE);
@@ -286,11 +286,46 @@ impl Solver for Newton {
             self.current = Some(next);
             return Ok(report);
         }
-        Err(Diagnosis::StepCollapse {
-            dt_min: self.radius,
+        Err(Diagnosis::TrustRegionCollapse {
+            radius: self.radius,
             step,
             last: Box::new(last),
         })
+    }
+}
+
+/// Why a trial whose energy change was `actual` (a decrease when positive) against the model's
+/// predicted decrease `predicted` is rejected: a rise, or too small a decrease.
+fn poor_decrease(actual: f64, predicted: f64, step: usize) -> Diagnosis {
+    if actual < 0.0 {
+        return Diagnosis::EnergyRose {
+            rise: -actual,
+            step,
+        };
+    }
+    Diagnosis::Rejected {
+        reason: format!(
+            "the energy fell by {actual:.3e}, only {:.2} of the {predicted:.3e} the quadratic \
+             model predicted",
+            actual / predicted
+        ),
+        step,
+    }
+}
+
+#[cfg(test)]
+mod poor_decrease_tests {
+    use super::*;
+
+    #[test]
+    fn newton_energy_rose_by_minus_zero_is_reported_as_a_poor_decrease() {
+        // A zero or positive decrease is no energy rise: no "energy rose by -0.000e0".
+        for actual in [0.0, 1e-12] {
+            let text = poor_decrease(actual, 1e-6, 3).to_string();
+            assert!(!text.contains("rose") && text.contains("fell by"), "{text}");
+        }
+        let text = poor_decrease(-2e-3, 1e-6, 3).to_string();
+        assert!(text.contains("energy rose by 2.000e-3"), "{text}");
     }
 }
 

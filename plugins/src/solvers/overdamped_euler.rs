@@ -67,9 +67,7 @@ impl Solver for OverdampedEuler {
         state: &mut SolverState,
         saved: serde_json::Value,
     ) -> Result<(), String> {
-        let saved: SavedEuler = load_value(saved)?;
-        self.initialize(system, state).map_err(|d| d.to_string())?;
-        self.dt = saved.dt;
+        self.dt = SavedEuler::restore(self, system, state, saved)?;
         Ok(())
     }
 
@@ -137,4 +135,20 @@ epivm_core::register!(Solver, OverdampedEuler, "overdamped_euler", "forward Eule
 pub(crate) struct SavedEuler {
     #[serde(with = "exact")]
     pub(crate) dt: f64,
+}
+
+impl SavedEuler {
+    /// Measures `solver`'s restored state (`initialize`) and returns the saved step.
+    pub(crate) fn restore(
+        solver: &mut dyn Solver,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<f64, String> {
+        let saved: SavedEuler = load_value(saved)?;
+        solver
+            .initialize(system, state)
+            .map_err(|d| d.to_string())?;
+        Ok(saved.dt)
+    }
 }

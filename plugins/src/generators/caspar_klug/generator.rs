@@ -96,6 +96,30 @@ impl CasparKlug {
         (inner, inner + height)
     }
 
+    /// Refuses tensions whose cells are too tall to close a shell of `cells` cells (the
+    /// inner radius `inner` would be negative, or is not a number): the message names the
+    /// tensions and the largest height that fits.
+    fn check_fits(&self, cells: usize, inner: f64) -> Result<(), ConfigError> {
+        if inner.is_finite() && inner > 0.0 {
+            return Ok(());
+        }
+        let g = (self.gamma_apical + self.gamma_basal) / self.gamma_lateral;
+        // The height at which the inner radius reaches 0: h³ = 3N/(4π).
+        let fits = (3.0 * cells as f64 / (4.0 * std::f64::consts::PI)).cbrt();
+        Err(ConfigError::new(
+            "generator.params.gamma_apical",
+            format!(
+                "(gamma_apical + gamma_basal) / gamma_lateral = {g:.3e} makes cells {:.3e} tall \
+                 (h_min), too tall to close a ({}, {}) shell of {cells} cells (its cells must be \
+                 under {fits:.3} tall): lower gamma_apical and gamma_basal, raise \
+                 gamma_lateral, or choose a larger shell (h, k)",
+                h_min(g),
+                self.h,
+                self.k
+            ),
+        ))
+    }
+
     fn validate(&self, params: &Params) -> Result<(), ConfigError> {
         checked_indices(params, self.h, self.k, MAX_SCENE_T)?;
         validate_tensions(
@@ -111,6 +135,7 @@ impl Generator for CasparKlug {
         let network = caspar_klug_network(self.h as u32, self.k as u32)
             .map_err(|e| ConfigError::new("generator.params", e.to_string()))?;
         let (inner, outer) = self.radii(network.cells.len());
+        self.check_fits(network.cells.len(), inner)?;
         // Polygons are counter-clockwise seen from outside; the apical side is inside.
         let polygons = network
             .cells
