@@ -82,8 +82,11 @@ impl Lineage {
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SavedLineage {
     next_id: u32,
-    records: Vec<(u64, (u32, Option<u32>, u32))>,
+    records: Vec<(u64, SavedRecord)>,
 }
+
+/// A cell's (id, parent id, generation).
+type SavedRecord = (u32, Option<u32>, u32);
 
 impl Lineage {
     /// The saved form (checkpoints).

@@ -136,6 +136,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, EpivmError> {
             .expect("valid template")
             .progress_chars("=> "),
     );
+    bar.set_position(simulation.state.step as u64); // a resumed run starts at its checkpoint
     let outcome = simulation.run_until(&output, |p| {
         if p.step % 10 == 0 {
             bar.set_position(p.step as u64);

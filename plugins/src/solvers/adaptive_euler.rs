@@ -126,20 +126,6 @@ fn local_error(dt: f64, f0: &[V3], f1: &[V3]) -> f64 {
 // memory but the current measurement, and the time step it reached is kept (one too long after
 // the change is rejected and shortened as at any step).
 impl Solver for AdaptiveEuler {
-    fn save_state(&self) -> serde_json::Value {
-        save_value(&SavedEuler { dt: self.dt })
-    }
-
-    fn restore_state(
-        &mut self,
-        system: &mut System,
-        state: &mut SolverState,
-        saved: serde_json::Value,
-    ) -> Result<(), String> {
-        self.dt = SavedEuler::restore(self, system, state, saved)?;
-        Ok(())
-    }
-
     fn initialize(
         &mut self,
         system: &mut System,
@@ -197,6 +183,20 @@ impl Solver for AdaptiveEuler {
         let grown = dt * self.factor(err);
         self.dt = grown.clamp(self.params.dt_min, self.params.dt_max);
         Ok(report)
+    }
+
+    fn save_state(&self) -> serde_json::Value {
+        save_value(&SavedEuler { dt: self.dt })
+    }
+
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<(), String> {
+        self.dt = SavedEuler::restore(self, system, state, saved)?;
+        Ok(())
     }
 }
 

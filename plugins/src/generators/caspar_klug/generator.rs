@@ -178,6 +178,17 @@ mod tests {
     }
 
     #[test]
+    fn a_1_0_shell_at_gamma_1_is_refused_its_cells_are_too_tall_to_close_it() {
+        // 12 cells of volume 1 and height h close a shell only if 4π/3·h³ < 12 (inner radius
+        // > 0): h < 1.420, and h_min(2) = 1.665. The radii say so too: the inner one is < 0.
+        let g = shell(1, 0);
+        assert!(g.radii(12).0 < 0.0);
+        let err = g.generate(0).unwrap_err();
+        assert_eq!(err.field, "generator.params.gamma_apical");
+        assert!(err.message.contains("under 1.420 tall"), "{err}");
+    }
+
+    #[test]
     fn shells_have_the_caspar_klug_counts_and_are_valid() {
         for (h, k) in [
             (1, 0),
@@ -189,7 +200,11 @@ mod tests {
             (19, 12),
             (23, 0),
         ] {
-            let g = shell(h, k);
+            let mut g = shell(h, k);
+            if (h, k) == (1, 0) {
+                // Cells of Γ = 1 are too tall for 12 cells (see the test below): Γ = 0.7 fits.
+                (g.gamma_apical, g.gamma_basal) = (0.7, 0.7);
+            }
             let t = g.triangulation_number() as usize;
             let population = g.generate(0).unwrap();
             let index = MeshIndex::build(&population.mesh);
