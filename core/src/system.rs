@@ -227,6 +227,9 @@ impl System {
     /// from `x` is tried on a copy): the error names the first dependent one by its scene field
     /// (`fields[i]` for constraint i).
     pub fn check_independent(&mut self, x: &[V3], fields: &[String]) -> Result<(), ConfigError> {
+        if self.constraints.len() < 2 {
+            return Ok(()); // nothing to depend on (and no restore to try on a large mesh)
+        }
         let mut trial = x.to_vec();
         let dependent = match self.first_dependent_constraint(x) {
             Some(i) => Some(i),
