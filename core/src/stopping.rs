@@ -10,7 +10,7 @@
 //! equilibrium: a soft mode that creeps by less than the cutoff per window passes it.
 
 use nalgebra::Vector3;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::ConfigError;
 use crate::geometry::face;
@@ -116,7 +116,38 @@ pub fn face_areas(index: &MeshIndex, positions: &[Vector3<f64>]) -> Vec<f64> {
         .collect()
 }
 
+/// A watch's progress for a checkpoint, exactly (each f64 as its bits).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct SavedAreaWatch {
+    /// The open window: the areas at its start and its end, as bits.
+    window: Option<(Vec<u64>, u64)>,
+    /// [`AreaWatch::last_change`] as bits.
+    last_change: Option<u64>,
+    /// [`AreaWatch::windows`].
+    windows: usize,
+}
+
 impl AreaWatch {
+    /// Its progress, for a checkpoint.
+    pub fn save(&self) -> SavedAreaWatch {
+        SavedAreaWatch {
+            window: (self.window.as_ref())
+                .map(|w| (w.areas.iter().map(|a| a.to_bits()).collect(), w.end.to_bits())),
+            last_change: self.last_change.map(f64::to_bits),
+            windows: self.windows,
+        }
+    }
+
+    /// Continues from a checkpoint's progress ([`Self::save`]).
+    pub fn restore(&mut self, saved: SavedAreaWatch) {
+        self.window = saved.window.map(|(areas, end)| Window {
+            areas: areas.into_iter().map(f64::from_bits).collect(),
+            end: f64::from_bits(end),
+        });
+        self.last_change = saved.last_change.map(f64::from_bits);
+        self.windows = saved.windows;
+    }
+
     /// A watch with no window open yet.
     pub fn new(rule: AreaChangeRule) -> Self {
         Self {

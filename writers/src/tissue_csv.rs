@@ -78,6 +78,25 @@ impl Writer for TissueCsv {
     fn finish(&mut self) -> Result<(), EpivmError> {
         Ok(())
     }
+
+    fn output_files(&self) -> Vec<(&'static str, String)> {
+        vec![("name", TISSUE_CSV.to_owned())]
+    }
+
+    /// The rows written so far: a resumed run rewrites the table with them and goes on.
+    fn save_state(&self) -> serde_json::Value {
+        serde_json::json!({ "rows": self.rows, "last_step": self.last_step })
+    }
+
+    fn restore_state(&mut self, saved: serde_json::Value) -> Result<(), EpivmError> {
+        let bad = |why: String| EpivmError::from(ConfigError::new("tissue_csv", why));
+        let rows = saved.get("rows").cloned().unwrap_or_default();
+        self.rows = serde_json::from_value(rows).map_err(|e| bad(format!("saved rows: {e}")))?;
+        let last = saved.get("last_step").cloned().unwrap_or_default();
+        self.last_step =
+            serde_json::from_value(last).map_err(|e| bad(format!("saved last step: {e}")))?;
+        Ok(())
+    }
 }
 
 impl FromParams for TissueCsv {

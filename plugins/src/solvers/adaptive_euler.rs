@@ -15,6 +15,8 @@
 //! restoration, new inverted face) is retried from x with a smaller step; below `dt_min` the run
 //! stops with a diagnosis.
 
+use super::overdamped_euler::SavedEuler;
+use epivm_core::checkpoint::save_value;
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -181,6 +183,20 @@ impl Solver for AdaptiveEuler {
         let grown = dt * self.factor(err);
         self.dt = grown.clamp(self.params.dt_min, self.params.dt_max);
         Ok(report)
+    }
+
+    fn save_state(&self) -> serde_json::Value {
+        save_value(&SavedEuler { dt: self.dt })
+    }
+
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<(), String> {
+        self.dt = SavedEuler::restore(self, system, state, saved)?;
+        Ok(())
     }
 }
 

@@ -11,6 +11,7 @@
 //! The lowest eigenvalues of H at the end are the scene's `stability` analysis, not the solver's
 //! (`modes` is kept only to say so). `iterations` in the summary counts the CG iterations.
 
+use epivm_core::checkpoint::{exact, load_value, save_value};
 use epivm_core::geometry::quality::first_inverted_face;
 use epivm_core::hessian::TangentHessian;
 use epivm_core::prelude::*;
@@ -148,6 +149,24 @@ impl Newton {
 }
 
 impl Solver for Newton {
+    fn save_state(&self) -> serde_json::Value {
+        save_value(&SavedNewton {
+            radius: self.radius,
+        })
+    }
+
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<(), String> {
+        let saved: SavedNewton = load_value(saved)?;
+        self.initialize(system, state).map_err(|d| d.to_string())?;
+        self.radius = saved.radius;
+        Ok(())
+    }
+
     fn initialize(
         &mut self,
         system: &mut System,
@@ -238,10 +257,7 @@ impl Solver for Newton {
                     self.radius = (2.0 * self.radius).min(p.max_radius);
                 }
                 if ratio < p.accept_ratio {
-                    last = Diagnosis::EnergyRose {
-                        rise: -actual,
-                        step,
-                    };
+                    last = poor_decrease(actual, predicted, step);
                     continue;
                 }
             } else if actual < -noise {
@@ -254,8 +270,11 @@ impl Solver for Newton {
             }
             let next = Self::measure(system, &trial, step)?;
             if at_round_off && max_norm(next.hessian.gradient()) >= max_norm(&g) {
-                last = Diagnosis::EnergyRose {
-                    rise: -actual,
+                last = Diagnosis::Rejected {
+                    reason: format!(
+                        "at round-off level (energy change {actual:.3e}) the step did not \
+                         lower the largest force"
+                    ),
                     step,
                 };
                 self.radius = 0.25 * length.max(f64::MIN_POSITIVE);
@@ -267,11 +286,46 @@ impl Solver for Newton {
             self.current = Some(next);
             return Ok(report);
         }
-        Err(Diagnosis::StepCollapse {
-            dt_min: self.radius,
+        Err(Diagnosis::TrustRegionCollapse {
+            radius: self.radius,
             step,
             last: Box::new(last),
         })
+    }
+}
+
+/// Why a trial whose energy change was `actual` (a decrease when positive) against the model's
+/// predicted decrease `predicted` is rejected: a rise, or too small a decrease.
+fn poor_decrease(actual: f64, predicted: f64, step: usize) -> Diagnosis {
+    if actual < 0.0 {
+        return Diagnosis::EnergyRose {
+            rise: -actual,
+            step,
+        };
+    }
+    Diagnosis::Rejected {
+        reason: format!(
+            "the energy fell by {actual:.3e}, only {:.2} of the {predicted:.3e} the quadratic \
+             model predicted",
+            actual / predicted
+        ),
+        step,
+    }
+}
+
+#[cfg(test)]
+mod poor_decrease_tests {
+    use super::*;
+
+    #[test]
+    fn newton_energy_rose_by_minus_zero_is_reported_as_a_poor_decrease() {
+        // A zero or positive decrease is no energy rise: no "energy rose by -0.000e0".
+        for actual in [0.0, 1e-12] {
+            let text = poor_decrease(actual, 1e-6, 3).to_string();
+            assert!(!text.contains("rose") && text.contains("fell by"), "{text}");
+        }
+        let text = poor_decrease(-2e-3, 1e-6, 3).to_string();
+        assert!(text.contains("energy rose by 2.000e-3"), "{text}");
     }
 }
 
@@ -284,6 +338,14 @@ impl FromParams for Newton {
 }
 
 epivm_core::register!(Solver, Newton, "newton", "trust-region Newton-Krylov on the constraint manifold (Steihaug CG on finite-difference Hessian products, escapes saddles)");
+
+/// What Newton keeps between steps (checkpoints): the trust radius (the Hessian is measured
+/// again at the restored state).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedNewton {
+    #[serde(with = "exact")]
+    radius: f64,
+}
 
 #[cfg(test)]
 mod tests {

@@ -9,6 +9,7 @@
 //! is below its `until`, a step never crosses a stage's end (the last one is shortened to land
 //! on it), and after the last stage `dt` holds.
 
+use epivm_core::checkpoint::{exact, load_value, save_value};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -107,6 +108,20 @@ impl OverdampedEuler {
 // memory but the current measurement, and the time step it reached is kept (one too long after
 // the change is rejected and shortened as at any step).
 impl Solver for OverdampedEuler {
+    fn save_state(&self) -> serde_json::Value {
+        save_value(&SavedEuler { dt: self.dt })
+    }
+
+    fn restore_state(
+        &mut self,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<(), String> {
+        self.dt = SavedEuler::restore(self, system, state, saved)?;
+        Ok(())
+    }
+
     fn initialize(
         &mut self,
         system: &mut System,
@@ -186,3 +201,25 @@ impl FromParams for OverdampedEuler {
 }
 
 epivm_core::register!(Solver, OverdampedEuler, "overdamped_euler", "forward Euler on dx/dt = projected force (the paper's method) with step rejection and recovery");
+/// What the explicit Euler solvers keep between steps: the step they reached.
+#[derive(serde::Serialize, serde::Deserialize)]
+pub(crate) struct SavedEuler {
+    #[serde(with = "exact")]
+    pub(crate) dt: f64,
+}
+
+impl SavedEuler {
+    /// Measures `solver`'s restored state (`initialize`) and returns the saved step.
+    pub(crate) fn restore(
+        solver: &mut dyn Solver,
+        system: &mut System,
+        state: &mut SolverState,
+        saved: serde_json::Value,
+    ) -> Result<f64, String> {
+        let saved: SavedEuler = load_value(saved)?;
+        solver
+            .initialize(system, state)
+            .map_err(|d| d.to_string())?;
+        Ok(saved.dt)
+    }
+}

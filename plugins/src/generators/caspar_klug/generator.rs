@@ -123,6 +123,30 @@ impl CasparKlug {
         (inner, inner + height)
     }
 
+    /// Refuses tensions whose cells are too tall to close a shell of `cells` cells (the
+    /// inner radius `inner` would be negative, or is not a number): the message names the
+    /// tensions and the largest height that fits.
+    fn check_fits(&self, cells: usize, inner: f64) -> Result<(), ConfigError> {
+        if inner.is_finite() && inner > 0.0 {
+            return Ok(());
+        }
+        let g = (self.gamma_apical + self.gamma_basal) / self.gamma_lateral;
+        // The height at which the inner radius reaches 0: h³ = 3N/(4π).
+        let fits = (3.0 * cells as f64 / (4.0 * std::f64::consts::PI)).cbrt();
+        Err(ConfigError::new(
+            "generator.params.gamma_apical",
+            format!(
+                "(gamma_apical + gamma_basal) / gamma_lateral = {g:.3e} makes cells {:.3e} tall \
+                 (h_min), too tall to close a ({}, {}) shell of {cells} cells (its cells must be \
+                 under {fits:.3} tall): lower gamma_apical and gamma_basal, raise \
+                 gamma_lateral, or choose a larger shell (h, k)",
+                h_min(g),
+                self.h,
+                self.k
+            ),
+        ))
+    }
+
     fn validate(&self, params: &Params) -> Result<(), ConfigError> {
         checked_indices(params, self.h, self.k, MAX_SCENE_T)?;
         validate_tensions(
@@ -138,6 +162,7 @@ impl Generator for CasparKlug {
         let network = caspar_klug_network(self.h as u32, self.k as u32)
             .map_err(|e| ConfigError::new("generator.params", e.to_string()))?;
         let (inner, outer) = self.radii(network.cells.len());
+        self.check_fits(network.cells.len(), inner)?;
         // Polygons are counter-clockwise seen from outside; the apical side is inside.
         let polygons = network
             .cells
@@ -181,6 +206,17 @@ mod tests {
     }
 
     #[test]
+    fn a_1_0_shell_at_gamma_1_is_refused_its_cells_are_too_tall_to_close_it() {
+        // 12 cells of volume 1 and height h close a shell only if 4π/3·h³ < 12 (inner radius
+        // > 0): h < 1.420, and h_min(2) = 1.665. The radii say so too: the inner one is < 0.
+        let g = shell(1, 0);
+        assert!(g.radii(12).0 < 0.0);
+        let err = g.generate(0).unwrap_err();
+        assert_eq!(err.field, "generator.params.gamma_apical");
+        assert!(err.message.contains("under 1.420 tall"), "{err}");
+    }
+
+    #[test]
     fn shells_have_the_caspar_klug_counts_and_are_valid() {
         for (h, k) in [
             (1, 0),
@@ -192,7 +228,11 @@ mod tests {
             (19, 12),
             (23, 0),
         ] {
-            let g = shell(h, k);
+            let mut g = shell(h, k);
+            if (h, k) == (1, 0) {
+                // Cells of Γ = 1 are too tall for 12 cells (see the test below): Γ = 0.7 fits.
+                (g.gamma_apical, g.gamma_basal) = (0.7, 0.7);
+            }
             let t = g.triangulation_number() as usize;
             let population = g.generate(0).unwrap();
             let index = MeshIndex::build(&population.mesh);
