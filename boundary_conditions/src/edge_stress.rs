@@ -23,7 +23,8 @@ use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use crate::plate_edges::{plate_error, LateralEdge, PlateEdges};
+use crate::plate_edges::{plate_error, LateralEdge};
+use crate::tracked_plate_edges::TrackedPlateEdges;
 
 type V3 = Vector3<f64>;
 
@@ -50,6 +51,8 @@ pub struct EdgeStress {
     pub sigma_yy: f64,
     loads: Vec<Load>,
     extents: (f64, f64),
+    /// The plate's edges, kept through topology changes (see [`TrackedPlateEdges`]).
+    plate: TrackedPlateEdges,
 }
 
 /// The parameters of `edge_stress`.
@@ -81,9 +84,12 @@ impl EdgeStress {
         self.extents
     }
 
-    /// Finds the loaded pairs at the initial geometry `x`.
+    /// Finds the loaded pairs at the initial geometry `x` (after a topology change: the same
+    /// pairs on the new index).
     pub fn prepare(&mut self, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
-        let plate = PlateEdges::analyse(index, x).map_err(|e| plate_error("edge_stress", e))?;
+        let plate = (self.plate)
+            .analyse(index, x)
+            .map_err(|e| plate_error("edge_stress", e))?;
         self.extents = (plate.length_x, plate.length_y);
         self.loads.clear();
         for (pairs, total) in [
@@ -271,7 +277,7 @@ mod tests {
                 "{force} {torque}"
             );
             // Mean strain of the chords between partners across the plate.
-            let plate = PlateEdges::analyse(&index, &x0).unwrap();
+            let plate = crate::plate_edges::PlateEdges::analyse(&index, &x0).unwrap();
             let strain = |pairs: &[(LateralEdge, LateralEdge)]| {
                 let length = |x: &[V3]| {
                     pairs

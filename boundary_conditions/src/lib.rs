@@ -19,6 +19,8 @@ pub mod plate_edges;
 pub mod simply_supported;
 /// Outermost lateral-edge centres of each edge kept in a common plane (a movable rigid frame).
 pub mod straight_edges;
+/// The plate's edges found once and followed through topology changes by vertex handle.
+pub mod tracked_plate_edges;
 
 #[cfg(test)]
 mod tests;

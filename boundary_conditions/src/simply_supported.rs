@@ -12,7 +12,8 @@ use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use crate::plate_edges::{parse_sides, plate_centre, plate_error, LateralEdge, PlateEdges};
+use crate::plate_edges::{parse_sides, plate_centre, plate_error, LateralEdge};
+use crate::tracked_plate_edges::TrackedPlateEdges;
 
 type V3 = Vector3<f64>;
 
@@ -23,6 +24,8 @@ pub struct SimplySupported {
     tolerance: f64,
     edges: Vec<LateralEdge>,
     height: f64,
+    /// The plate's edges, kept through topology changes.
+    plate: TrackedPlateEdges,
 }
 
 /// The parameters of `simply_supported`.
@@ -62,8 +65,9 @@ impl Constraint for SimplySupported {
     }
 
     fn setup(&mut self, _: &Population, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
-        let plate =
-            PlateEdges::analyse(index, x).map_err(|e| plate_error("simply_supported", e))?;
+        let plate = (self.plate)
+            .analyse(index, x)
+            .map_err(|e| plate_error("simply_supported", e))?;
         self.edges = self
             .sides
             .iter()
@@ -97,6 +101,7 @@ impl FromParams for SimplySupported {
             tolerance: p.tolerance,
             edges: Vec::new(),
             height: 0.0,
+            plate: TrackedPlateEdges::default(),
         })
     }
 }
@@ -120,6 +125,7 @@ mod tests {
             tolerance: 1e-12,
             edges: vec![],
             height: 0.0,
+            plate: TrackedPlateEdges::default(),
         };
         bc.sides = match sides {
             "x" => vec![0, 1],

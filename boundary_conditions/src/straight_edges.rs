@@ -14,7 +14,8 @@ use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use crate::plate_edges::{parse_sides, plate_error, side_normal, LateralEdge, PlateEdges};
+use crate::plate_edges::{parse_sides, plate_error, side_normal, LateralEdge};
+use crate::tracked_plate_edges::TrackedPlateEdges;
 
 type V3 = Vector3<f64>;
 
@@ -25,6 +26,8 @@ pub struct StraightEdges {
     tolerance: f64,
     /// Per side: its normal and its outermost lateral edges in order along it.
     lines: Vec<(V3, Vec<LateralEdge>)>,
+    /// The plate's edges, kept through topology changes.
+    plate: TrackedPlateEdges,
 }
 
 /// The parameters of `straight_edges`.
@@ -60,7 +63,9 @@ impl Constraint for StraightEdges {
     }
 
     fn setup(&mut self, _: &Population, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
-        let plate = PlateEdges::analyse(index, x).map_err(|e| plate_error("straight_edges", e))?;
+        let plate = (self.plate)
+            .analyse(index, x)
+            .map_err(|e| plate_error("straight_edges", e))?;
         self.lines = self
             .sides
             .iter()
@@ -96,6 +101,7 @@ impl FromParams for StraightEdges {
             sides,
             tolerance: p.tolerance,
             lines: Vec::new(),
+            plate: TrackedPlateEdges::default(),
         })
     }
 }
@@ -113,6 +119,7 @@ mod tests {
             sides: vec![0, 1, 2, 3],
             tolerance: 1e-12,
             lines: vec![],
+            plate: TrackedPlateEdges::default(),
         };
         bc.setup(&population, &index, &x).unwrap();
         (population, index, x, bc)
