@@ -23,6 +23,7 @@ fn epivm_plugins_lists_exactly_the_registered_set() {
     found.sort();
     let mut expected: Vec<(String, String)> = [
         ("analysis", "stability"),
+        ("boundary_condition", "clamped_stretch"),
         ("boundary_condition", "edge_stress"),
         ("boundary_condition", "midplane_cylinder"),
         ("boundary_condition", "midplane_sphere"),

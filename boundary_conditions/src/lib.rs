@@ -3,6 +3,8 @@
 //! Boundary conditions for epivm monolayers. Each is a registered plugin that contributes an
 //! exact constraint (enforced by projection together with the volume constraint) or a load.
 
+/// The x-edges of a plate clamped at a prescribed stretch (displacement control).
+pub mod clamped_stretch;
 /// Edge stresses σxx, σyy on the rectangular plate, shared by opposing edge-node pairs.
 pub mod edge_stress;
 /// Every lateral-edge centre held on a cylinder of curvature c (axis along y).
