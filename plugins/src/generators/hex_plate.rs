@@ -12,6 +12,8 @@
 
 use std::collections::HashMap;
 
+use super::plate_defects::apply_defects;
+
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -49,6 +51,9 @@ pub struct HexPlate {
     /// Initial mid-plane deflection A0 h cos(pi x/L_x) cos(pi y/L_y) about the centre, A0 in units of the cell height h (> 0: towards the apical side); a buckling seed.
     #[serde(default)]
     pub deflection: f64,
+    /// Topological defects: T1 transitions on this many interior edges drawn with the seed (5-7-5-7 quartets, kept apart; see `plate_defects`).
+    #[serde(default)]
+    pub defects: usize,
 }
 
 fn one() -> f64 {
@@ -66,6 +71,7 @@ impl HexPlate {
             gamma_lateral: 1.0,
             noise: 0.0,
             deflection: 0.0,
+            defects: 0,
         }
     }
 
@@ -202,7 +208,12 @@ impl Generator for HexPlate {
         self.deflect(&mut network);
         perturb(&mut network, self.noise * self.reference_edge(), seed);
         let layer = build_prism_layer(&network);
-        Ok(layer.into_population([self.gamma_apical, self.gamma_basal, self.gamma_lateral]))
+        let mut population =
+            layer.into_population([self.gamma_apical, self.gamma_basal, self.gamma_lateral]);
+        // The new edge of a defect is as long as the lattice's.
+        apply_defects(&mut population, self.defects, self.reference_edge(), seed)
+            .map_err(|e| ConfigError::new("generator.params.defects", e))?;
+        Ok(population)
     }
 }
 
