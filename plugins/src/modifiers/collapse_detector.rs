@@ -7,6 +7,15 @@
 //! edge length (`short_edge`); each kind is recorded once per cell. Events go to `summary.json`'s `events` by kind, one each (its first step, the flagged cells);
 //! the smallest apical and basal A/A0 over cells and steps go to `min_apical_area_fraction`,
 //! `min_basal_area_fraction`; the flag `collapsed` goes to VTK cell data; `action: "stop"` ends the run with a diagnosis.
+//!
+//! Cells are followed by their stable id (`cell_id`, [`epivm_core::lineage`]), never by dense
+//! index, so the data stays with its cell through topology changes (T1, division, extrusion
+//! renumber the index): a cell's reference areas are those it had when the detector first saw
+//! it (the first step for the original cells, its first step for a cell created later), the
+//! flagged cells in `summary.json` are stable ids, and a removed cell's data is dropped. The
+//! edge scale is measured once, at the first step.
+
+use std::collections::BTreeMap;
 
 use epivm_core::geometry::area;
 use epivm_core::prelude::*;
@@ -50,6 +59,7 @@ impl Default for CollapseParams {
 struct Event {
     name: &'static str,
     step: usize,
+    /// Stable ids of the flagged cells.
     cells: Vec<usize>,
 }
 
@@ -60,11 +70,15 @@ const SHORT_EDGE: u8 = 2;
 /// Watches apical/basal areas and edge lengths.
 pub struct CollapseDetector {
     params: CollapseParams,
-    initial_areas: Vec<[f64; 2]>,
-    min_edge: f64,
-    /// Per cell, a bit per event kind already recorded for it (each kind is recorded once per
-    /// cell, independently of the others).
-    flagged: Vec<u8>,
+    /// Reference apical and basal areas by stable cell id.
+    initial_areas: BTreeMap<u32, [f64; 2]>,
+    /// The edge scale, set at the first step (`None` before).
+    min_edge: Option<f64>,
+    /// The topology version the last step was seen on (new cells are looked for after a change).
+    topology_version: Option<u64>,
+    /// Per stable cell id, a bit per event kind already recorded for it (each kind is recorded
+    /// once per cell, independently of the others).
+    flagged: BTreeMap<u32, u8>,
     events: Vec<Event>,
     /// Smallest A/A0 over cells and steps so far, apical and basal (how close a shell came).
     min_fractions: [f64; 2],
@@ -101,19 +115,17 @@ impl CollapseDetector {
     fn new(params: CollapseParams) -> Self {
         Self {
             params,
-            initial_areas: Vec::new(),
-            min_edge: 0.0,
-            flagged: Vec::new(),
+            initial_areas: BTreeMap::new(),
+            min_edge: None,
+            topology_version: None,
+            flagged: BTreeMap::new(),
             events: Vec::new(),
             min_fractions: [f64::INFINITY; 2],
         }
     }
 
-    fn start(&mut self, index: &MeshIndex, x: &[Vector3<f64>]) {
-        let mut points = Vec::new();
-        self.initial_areas = (0..index.cell_count())
-            .map(|c| sheet_areas(index, x, c, &mut points))
-            .collect();
+    /// The edge scale from the in-sheet edges at the first step.
+    fn edge_scale(&self, index: &MeshIndex, x: &[Vector3<f64>]) -> f64 {
         // The in-sheet (apical and basal) edges set the scale; lateral edges are the cell
         // height, several times longer for tall cells.
         let (mut total, mut count) = (0.0, 0usize);
@@ -124,20 +136,39 @@ impl CollapseDetector {
                 count += 1;
             }
         }
-        self.min_edge = self.params.edge_fraction * total / count.max(1) as f64;
-        self.flagged = vec![0; index.cell_count()];
+        self.params.edge_fraction * total / count.max(1) as f64
     }
 
-    fn record(&mut self, name: &'static str, bit: u8, step: usize, cells: Vec<usize>) {
-        let new: Vec<usize> = cells
-            .into_iter()
-            .filter(|&c| self.flagged[c] & bit == 0)
-            .collect();
-        if new.is_empty() {
+    /// After a topology change (or at the first step): reference areas for cells not seen
+    /// before, data of removed cells dropped.
+    fn follow_topology(&mut self, context: &StepContext, ids: &[u32]) {
+        let (index, x) = (context.index, context.positions);
+        if self.topology_version == Some(index.topology_version) {
             return;
         }
-        for &c in &new {
-            self.flagged[c] |= bit;
+        self.topology_version = Some(index.topology_version);
+        let mut points = Vec::new();
+        let live: std::collections::BTreeSet<u32> = ids.iter().copied().collect();
+        self.initial_areas.retain(|id, _| live.contains(id));
+        self.flagged.retain(|id, _| live.contains(id));
+        for (c, &id) in ids.iter().enumerate() {
+            (self.initial_areas)
+                .entry(id)
+                .or_insert_with(|| sheet_areas(index, x, c, &mut points));
+        }
+    }
+
+    fn record(&mut self, name: &'static str, bit: u8, step: usize, cells: Vec<u32>) {
+        let mut new = Vec::new();
+        for c in cells {
+            let flags = self.flagged.entry(c).or_default();
+            if *flags & bit == 0 {
+                *flags |= bit;
+                new.push(c as usize);
+            }
+        }
+        if new.is_empty() {
+            return;
         }
         match self.events.iter_mut().find(|e| e.name == name) {
             Some(e) => e.cells.extend(new),
@@ -150,6 +181,14 @@ impl CollapseDetector {
     }
 }
 
+/// The stable id of every cell of the index (the dense index where a cell has no record).
+fn stable_ids(context: &StepContext) -> Vec<u32> {
+    let lineage = &context.population.lineage;
+    (context.index.cell_handles.iter().enumerate())
+        .map(|(c, &h)| lineage.record(h).map_or(c as u32, |r| r.id))
+        .collect()
+}
+
 impl Modifier for CollapseDetector {
     /// Only on monolayer meshes: it watches apical and basal faces and lateral edges.
     fn requires(&self) -> &'static [MeshShape] {
@@ -158,14 +197,18 @@ impl Modifier for CollapseDetector {
 
     fn after_step(&mut self, context: &StepContext) -> Result<(), Diagnosis> {
         let (index, x) = (context.index, context.positions);
-        if self.initial_areas.len() != index.cell_count() {
-            self.start(index, x);
-        }
+        let ids = stable_ids(context);
+        let min_edge = match self.min_edge {
+            Some(scale) => scale,
+            None => *self.min_edge.insert(self.edge_scale(index, x)),
+        };
+        self.follow_topology(context, &ids);
         let mut points = Vec::new();
         let mut smallest = self.min_fractions;
-        let collapsed: Vec<usize> = (0..index.cell_count())
+        let collapsed: Vec<u32> = (0..index.cell_count())
             .filter(|&c| {
-                let (now, then) = (sheet_areas(index, x, c, &mut points), self.initial_areas[c]);
+                let now = sheet_areas(index, x, c, &mut points);
+                let then = self.initial_areas[&ids[c]];
                 for k in 0..2 {
                     if then[k].is_finite() && then[k] > 0.0 {
                         smallest[k] = smallest[k].min(now[k] / then[k]);
@@ -173,10 +216,12 @@ impl Modifier for CollapseDetector {
                 }
                 (0..2).any(|k| now[k] < self.params.area_fraction * then[k])
             })
+            .map(|c| ids[c])
             .collect();
         self.min_fractions = smallest;
-        let short: Vec<usize> = (0..index.cell_count())
-            .filter(|&c| shortest_edge(index, x, c) < self.min_edge)
+        let short: Vec<u32> = (0..index.cell_count())
+            .filter(|&c| shortest_edge(index, x, c) < min_edge)
+            .map(|c| ids[c])
             .collect();
         let before = self.events.len();
         self.record("membrane_collapse", MEMBRANE, context.step, collapsed);
@@ -198,9 +243,10 @@ impl Modifier for CollapseDetector {
     }
 
     fn cell_data(&self, context: &StepContext) -> CellData {
-        let flags = (0..context.index.cell_count())
-            .map(|c| {
-                if self.flagged.get(c).is_some_and(|&f| f != 0) {
+        let flags = stable_ids(context)
+            .iter()
+            .map(|id| {
+                if self.flagged.get(id).is_some_and(|&f| f != 0) {
                     1.0
                 } else {
                     0.0
@@ -328,8 +374,8 @@ mod tests {
         // The regular plate's in-sheet edges all have length s_min = (2/(9G))^(1/3), G = 2.
         let s_min = (2.0f64 / 18.0).cbrt();
         assert!(
-            (detector.min_edge - 0.05 * s_min).abs() < 1e-12,
-            "{}",
+            (detector.min_edge.unwrap() - 0.05 * s_min).abs() < 1e-12,
+            "{:?}",
             detector.min_edge
         );
         let y = squeeze_apical_face(&index, &x, 4, 0.02);
@@ -385,5 +431,54 @@ mod tests {
             panic!()
         };
         assert_eq!(flags[4], 1.0);
+    }
+
+    /// Regression: the detector kept dense-index data and restarted when the cell count changed,
+    /// so after a topology change it compared cells with other cells' areas and reported dense
+    /// indices. Now a cell keeps its reference areas and is reported by its stable id.
+    #[test]
+    fn regression_cells_keep_their_data_and_ids_through_a_topology_change() {
+        let mut population = HexPlate {
+            noise: 0.1,
+            ..HexPlate::new(3, 3, 1.0)
+        }
+        .generate(4)
+        .unwrap();
+        let index = MeshIndex::build(&population.mesh);
+        let x = index.gather_positions(&population.mesh);
+        let mut detector = CollapseDetector::new(CollapseParams::default());
+        detector
+            .after_step(&context(&population, &index, &x, 1))
+            .unwrap();
+        // Removing cell 0 renumbers the dense index: stable id 4 is now dense cell 3.
+        population.mesh.remove_cell(index.cell_handles[0]);
+        let index = MeshIndex::build(&population.mesh);
+        let x = index.gather_positions(&population.mesh);
+        let id = population.lineage.record(index.cell_handles[3]).unwrap().id;
+        assert_eq!(id, 4);
+        detector
+            .after_step(&context(&population, &index, &x, 2))
+            .unwrap();
+        assert_eq!(
+            detector.min_fractions,
+            [1.0, 1.0],
+            "each cell against its own areas"
+        );
+        let y = squeeze_apical_face(&index, &x, 3, 0.1);
+        detector
+            .after_step(&context(&population, &index, &y, 3))
+            .unwrap();
+        let membrane = &detector.events[0];
+        assert_eq!(
+            (membrane.name, membrane.cells.clone()),
+            ("membrane_collapse", vec![4])
+        );
+        let CellValues::Scalar(flags) =
+            &detector.cell_data(&context(&population, &index, &y, 3))[0].1
+        else {
+            panic!()
+        };
+        assert_eq!(flags[3], 1.0);
+        assert_eq!(flags.iter().sum::<f64>(), 1.0);
     }
 }
