@@ -3,6 +3,8 @@
 
 /// Incremental face → cells and vertex → faces adjacency.
 pub mod adjacency;
+/// Extrusion: a cell removed from the layer and the gap closed (a T2-like collapse).
+pub mod extrusion;
 /// Generational handles for vertices, faces and cells.
 pub mod handles;
 /// Dense, index-based snapshot of the topology used by the numeric kernels.
@@ -23,6 +25,7 @@ pub mod t1;
 pub mod validity;
 
 pub use adjacency::Adjacency;
+pub use extrusion::{extrude_cell, Extrusion, ExtrusionRefusal};
 pub use handles::{CellHandle, FaceHandle, VertexHandle};
 pub use index::{MeshIndex, NO_CELL, NO_TWIN};
 pub use mutate::MeshEditError;

@@ -4,6 +4,8 @@
 pub mod collapse_detector;
 /// Apico-basal tension patterning around topological defects (paper, Fig. 5(d)).
 pub mod defect_patterning;
+/// `extrusion`: cells whose apical/basal area or target volume fell below a threshold leave the layer.
+pub mod extrusion;
 /// A piecewise linear schedule of a surface tension on a patch of cells, set between steps.
 pub mod gamma_schedule;
 /// Deflection amplitude, cell heights and supports of a buckled plate (Fig. 4).

@@ -1,0 +1,184 @@
+//! `extrusion`: between solver steps, a cell whose apical (or basal) face has shrunk below a
+//! threshold area, or whose target volume a modifier has driven below a threshold (apoptosis),
+//! leaves the layer: it is removed and its neighbours close the gap
+//! ([`epivm_core::mesh::extrude_cell`], a T2-like collapse of its apical and basal faces).
+//!
+//! A pass takes the candidates smallest measure first (ties by stable cell id), and defers a
+//! candidate next to a cell extruded earlier in the pass (its neighbourhood changed: measured
+//! again after the next step). Each extrusion is an event `extrusion`; a candidate the
+//! operation refuses (on the free boundary, or beside a triangle that would be left with two
+//! sides) is an event `extrusion_refused` the first step it is refused, not again while it
+//! stays refused. The run then restores every remaining cell's volume to its target, so the
+//! layer's total volume drops by the extruded cell's target. The summary gives the extruded
+//! cells' stable ids (`extruded_cells`), their target volumes (`extruded_volume`, summed) and
+//! the refusals by reason.
+//!
+//! State across steps: the set of candidates refused in the last pass (for reporting a refusal
+//! once) and the summary's lists; nothing random.
+
+use std::collections::BTreeSet;
+
+use epivm_core::geometry::area;
+use epivm_core::mesh::{extrude_cell, ExtrusionRefusal};
+use epivm_core::prelude::*;
+use schemars::JsonSchema;
+use serde::Deserialize;
+
+use crate::vertex_model::properties::TARGET_VOLUME;
+
+/// The parameters of `extrusion`; a threshold of 0 is off, at least one must be on.
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExtrusionParams {
+    /// A cell whose apical face area falls below this leaves the layer (apical constriction).
+    apical_area: f64,
+    /// A cell whose basal face area falls below this leaves the layer.
+    basal_area: f64,
+    /// A cell whose target volume falls below this leaves the layer (apoptosis).
+    target_volume: f64,
+}
+
+/// Removes cells whose apical/basal area or target volume fell below a threshold.
+#[derive(Debug, Clone)]
+pub struct CellExtrusion {
+    params: ExtrusionParams,
+    refused_last: BTreeSet<u32>,
+    extruded: Vec<u32>,
+    extruded_volume: f64,
+    refusals: std::collections::BTreeMap<&'static str, usize>,
+}
+
+fn reason(refusal: &ExtrusionRefusal) -> &'static str {
+    match refusal {
+        ExtrusionRefusal::NotMonolayer => "not_monolayer",
+        ExtrusionRefusal::NoCell => "no_cell",
+        ExtrusionRefusal::BoundaryCell => "boundary_cell",
+        ExtrusionRefusal::TooFewSides { .. } => "triangle_neighbour",
+        ExtrusionRefusal::Malformed(_) => "malformed",
+    }
+}
+
+impl CellExtrusion {
+    /// A pass's candidates: the smallest measure over threshold (below 1) and the cell.
+    fn candidates(&self, context: &PopulationContext) -> Vec<(f64, CellHandle)> {
+        let (index, x) = (context.index(), context.positions());
+        let properties = context.properties();
+        let mut points = Vec::new();
+        let mut found = Vec::new();
+        for c in 0..index.cell_count() {
+            let mut sheet = |kind: FaceKind| {
+                index.cell_face_of_kind(c, kind).map_or(f64::INFINITY, |(f, _)| {
+                    index.face_points(f, x, &mut points);
+                    area(&points)
+                })
+            };
+            let handle = index.cell_handles[c];
+            let volume = properties.get(TARGET_VOLUME, handle).unwrap_or(1.0);
+            let p = &self.params;
+            let ratio = [
+                (p.apical_area, sheet(FaceKind::Apical)),
+                (p.basal_area, sheet(FaceKind::Basal)),
+                (p.target_volume, volume),
+            ]
+            .into_iter()
+            .filter(|&(threshold, _)| threshold > 0.0)
+            .map(|(threshold, value)| value / threshold)
+            .fold(f64::INFINITY, f64::min);
+            if ratio < 1.0 {
+                found.push((ratio, handle));
+            }
+        }
+        found
+    }
+}
+
+impl Modifier for CellExtrusion {
+    /// Only on monolayers: it removes a cell's apical, basal and lateral faces.
+    fn requires(&self) -> &'static [MeshShape] {
+        MeshShape::MONOLAYER
+    }
+
+    fn update_population(&mut self, context: &mut PopulationContext) -> Result<Changes, Diagnosis> {
+        let mut changes = Changes::none();
+        let candidates = self.candidates(context);
+        if candidates.is_empty() {
+            self.refused_last.clear();
+            return Ok(changes);
+        }
+        let population = context.population_mut();
+        let id = |h: CellHandle| population.lineage.record(h).map_or(u32::MAX, |r| r.id);
+        let mut order: Vec<(f64, u32, CellHandle)> =
+            (candidates.iter()).map(|&(ratio, h)| (ratio, id(h), h)).collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut changed_near: BTreeSet<CellHandle> = BTreeSet::new();
+        let mut refused_now = BTreeSet::new();
+        for (_, id, cell) in order {
+            if changed_near.contains(&cell) {
+                continue; // measured again after the next step
+            }
+            let volume = population.properties.get(TARGET_VOLUME, cell).unwrap_or(1.0);
+            match extrude_cell(&mut population.mesh, cell) {
+                Ok(extrusion) => {
+                    changed_near.extend(extrusion.neighbours.iter().copied());
+                    for &n in &extrusion.neighbours {
+                        let around = &population.mesh.cell(n).expect("live neighbour").faces;
+                        for o in around {
+                            changed_near.extend(population.mesh.face_cells(o.face));
+                        }
+                    }
+                    self.extruded.push(id);
+                    self.extruded_volume += volume;
+                    changes.topology = true;
+                    changes.positions = true;
+                    changes.record("extrusion");
+                }
+                Err(refusal) => {
+                    refused_now.insert(id);
+                    if !self.refused_last.contains(&id) {
+                        *self.refusals.entry(reason(&refusal)).or_default() += 1;
+                        changes.record("extrusion_refused");
+                    }
+                }
+            }
+        }
+        self.refused_last = refused_now;
+        Ok(changes)
+    }
+
+    fn at_end(&mut self, _context: &StepContext, summary: &mut Summary) {
+        let observables = &mut summary.observables;
+        observables.insert("extruded_cells".into(), self.extruded.clone().into());
+        observables.insert("extruded_volume".into(), self.extruded_volume.into());
+        for (reason, count) in &self.refusals {
+            observables.insert(format!("extrusion_refused_{reason}"), (*count).into());
+        }
+    }
+}
+
+impl FromParams for CellExtrusion {
+    type Params = ExtrusionParams;
+    fn from_params(p: ExtrusionParams, params: &Params) -> Result<Self, ConfigError> {
+        for (name, value) in [
+            ("apical_area", p.apical_area),
+            ("basal_area", p.basal_area),
+            ("target_volume", p.target_volume),
+        ] {
+            params.require_non_negative(name, value)?;
+        }
+        if p.apical_area == 0.0 && p.basal_area == 0.0 && p.target_volume == 0.0 {
+            return Err(params.error(
+                "apical_area",
+                "no threshold set: give apical_area, basal_area or target_volume (> 0)",
+            ));
+        }
+        Ok(CellExtrusion {
+            params: p,
+            refused_last: BTreeSet::new(),
+            extruded: Vec::new(),
+            extruded_volume: 0.0,
+            refusals: Default::default(),
+        })
+    }
+}
+
+epivm_core::register!(Modifier, CellExtrusion, "extrusion", "a cell whose apical/basal area or target volume falls below a threshold leaves the layer (T2-like collapse, neighbours close the gap) between steps; events extrusion and extrusion_refused");
