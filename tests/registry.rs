@@ -39,6 +39,7 @@ fn epivm_plugins_lists_exactly_the_registered_set() {
         ("generator", "triangulated_shell"),
         ("modifier", "collapse_detector"),
         ("modifier", "defect_patterning"),
+        ("modifier", "extrusion"),
         ("modifier", "gamma_schedule"),
         ("modifier", "plate_buckling"),
         ("modifier", "plate_strain"),

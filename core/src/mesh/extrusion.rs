@@ -75,7 +75,11 @@ pub fn extrude_cell(mesh: &mut Mesh, cell: CellHandle) -> Result<Extrusion, Extr
     if mesh.kind() != MeshKind::Monolayer {
         return Err(ExtrusionRefusal::NotMonolayer);
     }
-    let faces = mesh.cell(cell).ok_or(ExtrusionRefusal::NoCell)?.faces.clone();
+    let faces = mesh
+        .cell(cell)
+        .ok_or(ExtrusionRefusal::NoCell)?
+        .faces
+        .clone();
     let kind = |f: FaceHandle| mesh.face(f).expect("live face").kind;
     let of_kind = |k: FaceKind| {
         let mut found = faces.iter().filter(|o| kind(o.face) == k);
@@ -140,7 +144,9 @@ pub fn extrude_cell(mesh: &mut Mesh, cell: CellHandle) -> Result<Extrusion, Extr
     for &n in &neighbours {
         let face = (mesh.cell(n).expect("live cell").faces.iter())
             .find(|o| kind(o.face) == FaceKind::Apical)
-            .ok_or(ExtrusionRefusal::Malformed("a neighbour without an apical face"))?;
+            .ok_or(ExtrusionRefusal::Malformed(
+                "a neighbour without an apical face",
+            ))?;
         let sides = mesh.face(face.face).expect("live face").vertices.len();
         if sides <= 3 {
             return Err(ExtrusionRefusal::TooFewSides { cell: n, sides });
@@ -153,6 +159,13 @@ pub fn extrude_cell(mesh: &mut Mesh, cell: CellHandle) -> Result<Extrusion, Extr
         centroid(&points(&apical_loop)),
         centroid(&points(&basal_loop)),
     );
+    // Debug builds check what the extrusion touched (the cell's neighbours) in O(1) work.
+    #[cfg(debug_assertions)]
+    let euler_before = {
+        let mut region = neighbours.clone();
+        region.push(cell);
+        super::validity::region_euler_characteristic(mesh, &region)
+    };
     let (apical, basal) = mesh.add_vertex_pair(at_apical, at_basal);
     for (f, slots) in edits {
         let new_loop = slots
@@ -171,10 +184,16 @@ pub fn extrude_cell(mesh: &mut Mesh, cell: CellHandle) -> Result<Extrusion, Extr
     }
     mesh.remove_cell(cell);
     for f in laterals.into_iter().chain([apical_face, basal_face]) {
-        mesh.remove_face(f).expect("no cell uses the cell's faces now");
+        mesh.remove_face(f)
+            .expect("no cell uses the cell's faces now");
     }
     for v in apical_loop.into_iter().chain(basal_loop) {
-        mesh.remove_vertex(v).expect("no face uses the cell's vertices now");
+        mesh.remove_vertex(v)
+            .expect("no face uses the cell's vertices now");
+    }
+    #[cfg(debug_assertions)]
+    if let Err(e) = super::validity::check_region(mesh, &neighbours, euler_before) {
+        panic!("extrusion left an invalid mesh: {e}");
     }
     Ok(Extrusion {
         cell,

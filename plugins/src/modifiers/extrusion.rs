@@ -27,15 +27,26 @@ use serde::Deserialize;
 use crate::vertex_model::properties::TARGET_VOLUME;
 
 /// The parameters of `extrusion`; a threshold of 0 is off, at least one must be on.
-#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExtrusionParams {
-    /// A cell whose apical face area falls below this leaves the layer (apical constriction).
+    /// A cell whose apical face area falls below this leaves the layer (apical constriction;
+    /// the regular hexagon at Γa = Γb = 1 has 0.60).
     apical_area: f64,
     /// A cell whose basal face area falls below this leaves the layer.
     basal_area: f64,
     /// A cell whose target volume falls below this leaves the layer (apoptosis).
     target_volume: f64,
+}
+
+impl Default for ExtrusionParams {
+    fn default() -> Self {
+        Self {
+            apical_area: 0.05,
+            basal_area: 0.0,
+            target_volume: 0.0,
+        }
+    }
 }
 
 /// Removes cells whose apical/basal area or target volume fell below a threshold.
@@ -67,10 +78,12 @@ impl CellExtrusion {
         let mut found = Vec::new();
         for c in 0..index.cell_count() {
             let mut sheet = |kind: FaceKind| {
-                index.cell_face_of_kind(c, kind).map_or(f64::INFINITY, |(f, _)| {
-                    index.face_points(f, x, &mut points);
-                    area(&points)
-                })
+                index
+                    .cell_face_of_kind(c, kind)
+                    .map_or(f64::INFINITY, |(f, _)| {
+                        index.face_points(f, x, &mut points);
+                        area(&points)
+                    })
             };
             let handle = index.cell_handles[c];
             let volume = properties.get(TARGET_VOLUME, handle).unwrap_or(1.0);
@@ -107,8 +120,9 @@ impl Modifier for CellExtrusion {
         }
         let population = context.population_mut();
         let id = |h: CellHandle| population.lineage.record(h).map_or(u32::MAX, |r| r.id);
-        let mut order: Vec<(f64, u32, CellHandle)> =
-            (candidates.iter()).map(|&(ratio, h)| (ratio, id(h), h)).collect();
+        let mut order: Vec<(f64, u32, CellHandle)> = (candidates.iter())
+            .map(|&(ratio, h)| (ratio, id(h), h))
+            .collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let mut changed_near: BTreeSet<CellHandle> = BTreeSet::new();
         let mut refused_now = BTreeSet::new();
@@ -116,7 +130,10 @@ impl Modifier for CellExtrusion {
             if changed_near.contains(&cell) {
                 continue; // measured again after the next step
             }
-            let volume = population.properties.get(TARGET_VOLUME, cell).unwrap_or(1.0);
+            let volume = population
+                .properties
+                .get(TARGET_VOLUME, cell)
+                .unwrap_or(1.0);
             match extrude_cell(&mut population.mesh, cell) {
                 Ok(extrusion) => {
                     changed_near.extend(extrusion.neighbours.iter().copied());
