@@ -8,7 +8,9 @@
 //! differ in length"). The edges of a plate are a property of the plate, not of its interior
 //! topology, so a boundary condition classifies them once and afterwards only maps the same
 //! lateral edges (by their vertex handles) to the new dense ids. Lengths (L_x, L_y, s) stay those
-//! of the first analysis, i.e. of the initial plate the paper's loads refer to.
+//! of the first analysis, i.e. of the initial plate the paper's loads refer to. Boundary
+//! vertices created later (a division of a boundary cell) are not edge nodes; a change that
+//! removes an edge node or takes it off the free boundary is an error naming it.
 
 use epivm_core::prelude::*;
 

@@ -199,3 +199,87 @@ impl FromParams for CellExtrusion {
 }
 
 epivm_core::register!(Modifier, CellExtrusion, "extrusion", "a cell whose apical/basal area or target volume falls below a threshold leaves the layer (T2-like collapse, neighbours close the gap) between steps; events extrusion and extrusion_refused");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generators::hex_plate::HexPlate;
+
+    /// `x` with cell `c`'s apical face shrunk about its vertex mean by `factor`.
+    fn squeeze(index: &MeshIndex, x: &mut [Vector3<f64>], c: usize, factor: f64) {
+        let (f, _) = index.cell_face_of_kind(c, FaceKind::Apical).unwrap();
+        let ids = index.face_vertices(f);
+        let centre = ids.iter().map(|&v| x[v as usize]).sum::<Vector3<f64>>() / ids.len() as f64;
+        for &v in ids {
+            x[v as usize] = centre + (x[v as usize] - centre) * factor;
+        }
+    }
+
+    fn pass(
+        modifier: &mut CellExtrusion,
+        population: &mut Population,
+        index: &MeshIndex,
+        x: &[Vector3<f64>],
+    ) -> Changes {
+        let mut context = PopulationContext::new(1, 0.0, population, index, x, false);
+        modifier.update_population(&mut context).unwrap()
+    }
+
+    fn build(params: &str) -> Result<Box<dyn Modifier>, ConfigError> {
+        let params = Params::new(ron::from_str(params).unwrap(), "modifiers[0].params");
+        epivm_core::registry::build::<dyn Modifier>("extrusion", &params, "modifiers[0].name")
+    }
+
+    /// An interior cell whose apical face is below the threshold is extruded (event
+    /// `extrusion`), a boundary one refused (event `extrusion_refused`, reported once while it
+    /// stays refused); a target volume driven below its threshold extrudes too (apoptosis);
+    /// nothing below any threshold changes nothing; no threshold at all is an error.
+    #[test]
+    fn cells_below_a_threshold_leave_the_layer_and_refusals_are_reported_once() {
+        let mut population = HexPlate::new(4, 4, 1.0).generate(0).unwrap();
+        let index = MeshIndex::build(&population.mesh);
+        let mut x = index.gather_positions(&population.mesh);
+        let mut extrusion = CellExtrusion::from_params(
+            ExtrusionParams::default(),
+            &Params::empty("modifiers[0].params"),
+        )
+        .unwrap();
+        assert_eq!(
+            pass(&mut extrusion, &mut population, &index, &x),
+            Changes::none()
+        );
+        // Cell 5 is interior (row 1, column 1), cell 0 a corner; area × 0.01 ≈ 0.006 < 0.05.
+        squeeze(&index, &mut x, 5, 0.1);
+        squeeze(&index, &mut x, 0, 0.1);
+        let changes = pass(&mut extrusion, &mut population, &index, &x);
+        let mut events = changes.events.clone();
+        events.sort();
+        assert_eq!(events, ["extrusion", "extrusion_refused"]);
+        assert!(changes.topology && changes.positions);
+        assert_eq!(population.mesh.cell_count(), 15);
+        assert!(population.mesh.cell(index.cell_handles[5]).is_none());
+        assert_eq!(extrusion.extruded, [5]);
+
+        let index = MeshIndex::build(&population.mesh);
+        let x = index.gather_positions(&population.mesh);
+        let changes = pass(&mut extrusion, &mut population, &index, &x);
+        assert!(
+            changes.events.is_empty() && !changes.topology,
+            "{changes:?}"
+        );
+
+        // Apoptosis: a target volume below the threshold (cell id 10, interior).
+        let mut apoptosis = build("(apical_area: 0.0, target_volume: 0.5)").unwrap();
+        let dying = (index.cell_handles.iter().copied())
+            .find(|&h| population.lineage.record(h).unwrap().id == 10)
+            .unwrap();
+        population.properties.set(TARGET_VOLUME, dying, 0.2);
+        let mut context = PopulationContext::new(2, 0.0, &mut population, &index, &x, false);
+        let changes = apoptosis.update_population(&mut context).unwrap();
+        assert_eq!(changes.events, ["extrusion"]);
+        assert!(population.mesh.cell(dying).is_none());
+
+        let error = build("(apical_area: 0.0)").err().unwrap();
+        assert!(error.to_string().contains("apical_area"), "{error}");
+    }
+}
