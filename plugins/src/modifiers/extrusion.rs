@@ -14,15 +14,17 @@
 //! the refusals by reason.
 //!
 //! State across steps: the set of candidates refused in the last pass (for reporting a refusal
-//! once) and the summary's lists; nothing random.
+//! once) and the summary's lists, saved in checkpoints by stable cell id (volume as bits);
+//! nothing random.
 
 use std::collections::BTreeSet;
 
+use epivm_core::checkpoint::{load_value, save_value};
 use epivm_core::geometry::area;
 use epivm_core::mesh::{extrude_cell, ExtrusionRefusal};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::vertex_model::properties::TARGET_VOLUME;
 
@@ -58,6 +60,15 @@ pub struct CellExtrusion {
     extruded_volume: f64,
     refusals: std::collections::BTreeMap<&'static str, usize>,
 }
+
+/// Every refusal reason [`reason`] names (a checkpoint names them).
+const REASONS: [&str; 5] = [
+    "not_monolayer",
+    "no_cell",
+    "boundary_cell",
+    "triangle_neighbour",
+    "malformed",
+];
 
 fn reason(refusal: &ExtrusionRefusal) -> &'static str {
     match refusal {
@@ -162,6 +173,31 @@ impl Modifier for CellExtrusion {
         Ok(changes)
     }
 
+    fn save_state(&self) -> serde_json::Value {
+        save_value(&SavedExtrusion {
+            refused_last: self.refused_last.iter().copied().collect(),
+            extruded: self.extruded.clone(),
+            extruded_volume: self.extruded_volume,
+            refusals: (self.refusals.iter())
+                .map(|(r, n)| (r.to_string(), *n))
+                .collect(),
+        })
+    }
+
+    fn restore_state(&mut self, saved: serde_json::Value) -> Result<(), String> {
+        let saved: SavedExtrusion = load_value(saved)?;
+        self.refused_last = saved.refused_last.into_iter().collect();
+        self.extruded = saved.extruded;
+        self.extruded_volume = saved.extruded_volume;
+        self.refusals.clear();
+        for (name, count) in saved.refusals {
+            let known = REASONS.iter().find(|r| **r == name);
+            let name = known.ok_or(format!("unknown refusal reason `{name}`"))?;
+            self.refusals.insert(name, count);
+        }
+        Ok(())
+    }
+
     fn at_end(&mut self, _context: &StepContext, summary: &mut Summary) {
         let observables = &mut summary.observables;
         observables.insert("extruded_cells".into(), self.extruded.clone().into());
@@ -170,6 +206,16 @@ impl Modifier for CellExtrusion {
             observables.insert(format!("extrusion_refused_{reason}"), (*count).into());
         }
     }
+}
+
+/// What `extrusion` keeps between steps (checkpoints), by stable cell id.
+#[derive(Serialize, Deserialize)]
+struct SavedExtrusion {
+    refused_last: Vec<u32>,
+    extruded: Vec<u32>,
+    #[serde(with = "epivm_core::checkpoint::exact")]
+    extruded_volume: f64,
+    refusals: Vec<(String, usize)>,
 }
 
 impl FromParams for CellExtrusion {
