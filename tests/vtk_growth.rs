@@ -1,41 +1,18 @@
 //! A growth run's `.pvd` (frames whose cell counts grow by division) opens in VTK's own reader
-//! (`scripts/check_vtk.py`, `EPIVM_VTK_PYTHON`; skipped with a note outside CI when unset), and
+//! (`scripts/check_vtk.py`, `EPIVM_VTK_PYTHON`; reported as ignored when unset), and
 //! its frames carry stable `cell_id`s and `parent_id`s: a cell keeps its id and parent from frame
 //! to frame, a cell that divided is gone, and each new cell's parent is one of them.
 
-use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
-use std::process::Command;
+mod common;
 
+use std::collections::{BTreeMap, BTreeSet};
+
+use common::{read_with_vtk, vtk_python};
 use epivm_boundary_conditions as _;
 use epivm_core::scene::Scene;
 use epivm_core::simulation::Simulation;
 use epivm_plugins as _;
 use epivm_writers as _;
-
-/// The VTK reader's summary of `file`, or `None` (with a note) where no VTK Python is set.
-fn read_with_vtk(file: &Path) -> Option<serde_json::Value> {
-    let python = match std::env::var("EPIVM_VTK_PYTHON") {
-        Ok(p) => p,
-        Err(_) if std::env::var("CI").is_ok() => panic!("CI must set EPIVM_VTK_PYTHON"),
-        Err(_) => {
-            eprintln!("note: EPIVM_VTK_PYTHON unset, skipping the VTK reader check");
-            return None;
-        }
-    };
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/check_vtk.py");
-    let out = Command::new(python)
-        .arg(script)
-        .arg(file)
-        .output()
-        .expect("run python");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    Some(serde_json::from_slice(&out.stdout).unwrap())
-}
 
 /// `cell_id → parent_id` of one dataset (−1: an original cell).
 fn lineage(dataset: &serde_json::Value) -> BTreeMap<i64, i64> {
@@ -52,6 +29,10 @@ fn lineage(dataset: &serde_json::Value) -> BTreeMap<i64, i64> {
 }
 
 #[test]
+#[cfg_attr(
+    not(epivm_vtk),
+    ignore = "needs EPIVM_VTK_PYTHON, a Python with the vtk package (scripts/test.sh sets it up)"
+)]
 fn growth_frames_open_in_vtk_with_stable_ids_and_parents() {
     let text = r#"Scene(
         name: "vtk_growth",
@@ -71,9 +52,7 @@ fn growth_frames_open_in_vtk_with_stable_ids_and_parents() {
     let mut simulation = Simulation::build(Scene::from_ron(text, "test").unwrap()).unwrap();
     let outcome = simulation.run(dir.path(), |_| {}).unwrap();
     assert!(outcome.diagnosis.is_none());
-    let Some(pvd) = read_with_vtk(&dir.path().join("tissue.pvd")) else {
-        return;
-    };
+    let pvd = read_with_vtk(&vtk_python(), &dir.path().join("tissue.pvd"));
     let datasets = pvd["datasets"].as_array().unwrap();
     let frames: Vec<BTreeMap<i64, i64>> = datasets
         .iter()

@@ -7,6 +7,8 @@ pub mod adjacency;
 pub mod division;
 /// Where a cell divides: centre, apico-basal axis, long axis, the division plane.
 pub mod division_plane;
+/// Extrusion: a cell removed from the layer and the gap closed (a T2-like collapse).
+pub mod extrusion;
 /// Generational handles for vertices, faces and cells.
 pub mod handles;
 /// Dense, index-based snapshot of the topology used by the numeric kernels.
@@ -33,6 +35,7 @@ pub use division::{divide_cell, DivisionOutcome, DivisionPlane, DivisionRefusal}
 pub use division_plane::{
     apical_long_axis, apico_basal_axis, cell_centre, cell_volume_of, division_plane,
 };
+pub use extrusion::{extrude_cell, Extrusion, ExtrusionRefusal};
 pub use handles::{CellHandle, FaceHandle, VertexHandle};
 pub use index::{MeshIndex, NO_CELL, NO_TWIN};
 pub use mutate::MeshEditError;

@@ -6,6 +6,8 @@ pub mod cell_division;
 pub mod collapse_detector;
 /// Apico-basal tension patterning around topological defects (paper, Fig. 5(d)).
 pub mod defect_patterning;
+/// `extrusion`: cells whose apical/basal area or target volume fell below a threshold leave the layer.
+pub mod extrusion;
 /// A piecewise linear schedule of a surface tension on a patch of cells, set between steps.
 pub mod gamma_schedule;
 /// `growth`: target volumes growing with time.

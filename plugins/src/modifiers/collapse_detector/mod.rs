@@ -7,6 +7,15 @@
 //! edge length (`short_edge`); each kind is recorded once per cell. Events go to `summary.json`'s `events` by kind, one each (its first step, the flagged cells);
 //! the smallest apical and basal A/A0 over cells and steps go to `min_apical_area_fraction`,
 //! `min_basal_area_fraction`; the flag `collapsed` goes to VTK cell data; `action: "stop"` ends the run with a diagnosis.
+//!
+//! Cells are followed by their stable id (`cell_id`, [`epivm_core::lineage`]), never by dense
+//! index, so the data stays with its cell through topology changes (T1, division, extrusion
+//! renumber the index): a cell's reference areas are those it had when the detector first saw
+//! it (the first step for the original cells, its first step for a cell created later), the
+//! flagged cells in `summary.json` are stable ids, and a removed cell's data is dropped. The
+//! edge scale is measured once, at the first step.
+
+use std::collections::BTreeMap;
 
 use epivm_core::checkpoint::{load_value, save_value};
 use epivm_core::geometry::area;
@@ -51,6 +60,7 @@ impl Default for CollapseParams {
 struct Event {
     name: &'static str,
     step: usize,
+    /// Stable ids of the flagged cells.
     cells: Vec<usize>,
 }
 
@@ -61,11 +71,15 @@ const SHORT_EDGE: u8 = 2;
 /// Watches apical/basal areas and edge lengths.
 pub struct CollapseDetector {
     params: CollapseParams,
-    initial_areas: Vec<[f64; 2]>,
-    min_edge: f64,
-    /// Per cell, a bit per event kind already recorded for it (each kind is recorded once per
-    /// cell, independently of the others).
-    flagged: Vec<u8>,
+    /// Reference apical and basal areas by stable cell id.
+    initial_areas: BTreeMap<u32, [f64; 2]>,
+    /// The edge scale, set at the first step (`None` before).
+    min_edge: Option<f64>,
+    /// The topology version the last step was seen on (new cells are looked for after a change).
+    topology_version: Option<u64>,
+    /// Per stable cell id, a bit per event kind already recorded for it (each kind is recorded
+    /// once per cell, independently of the others).
+    flagged: BTreeMap<u32, u8>,
     events: Vec<Event>,
     /// Smallest A/A0 over cells and steps so far, apical and basal (how close a shell came).
     min_fractions: [f64; 2],
@@ -102,19 +116,17 @@ impl CollapseDetector {
     fn new(params: CollapseParams) -> Self {
         Self {
             params,
-            initial_areas: Vec::new(),
-            min_edge: 0.0,
-            flagged: Vec::new(),
+            initial_areas: BTreeMap::new(),
+            min_edge: None,
+            topology_version: None,
+            flagged: BTreeMap::new(),
             events: Vec::new(),
             min_fractions: [f64::INFINITY; 2],
         }
     }
 
-    fn start(&mut self, index: &MeshIndex, x: &[Vector3<f64>]) {
-        let mut points = Vec::new();
-        self.initial_areas = (0..index.cell_count())
-            .map(|c| sheet_areas(index, x, c, &mut points))
-            .collect();
+    /// The edge scale from the in-sheet edges at the first step.
+    fn edge_scale(&self, index: &MeshIndex, x: &[Vector3<f64>]) -> f64 {
         // The in-sheet (apical and basal) edges set the scale; lateral edges are the cell
         // height, several times longer for tall cells.
         let (mut total, mut count) = (0.0, 0usize);
@@ -125,20 +137,39 @@ impl CollapseDetector {
                 count += 1;
             }
         }
-        self.min_edge = self.params.edge_fraction * total / count.max(1) as f64;
-        self.flagged = vec![0; index.cell_count()];
+        self.params.edge_fraction * total / count.max(1) as f64
     }
 
-    fn record(&mut self, name: &'static str, bit: u8, step: usize, cells: Vec<usize>) {
-        let new: Vec<usize> = cells
-            .into_iter()
-            .filter(|&c| self.flagged[c] & bit == 0)
-            .collect();
-        if new.is_empty() {
+    /// After a topology change (or at the first step): reference areas for cells not seen
+    /// before, data of removed cells dropped.
+    fn follow_topology(&mut self, context: &StepContext, ids: &[u32]) {
+        let (index, x) = (context.index, context.positions);
+        if self.topology_version == Some(index.topology_version) {
             return;
         }
-        for &c in &new {
-            self.flagged[c] |= bit;
+        self.topology_version = Some(index.topology_version);
+        let mut points = Vec::new();
+        let live: std::collections::BTreeSet<u32> = ids.iter().copied().collect();
+        self.initial_areas.retain(|id, _| live.contains(id));
+        self.flagged.retain(|id, _| live.contains(id));
+        for (c, &id) in ids.iter().enumerate() {
+            (self.initial_areas)
+                .entry(id)
+                .or_insert_with(|| sheet_areas(index, x, c, &mut points));
+        }
+    }
+
+    fn record(&mut self, name: &'static str, bit: u8, step: usize, cells: Vec<u32>) {
+        let mut new = Vec::new();
+        for c in cells {
+            let flags = self.flagged.entry(c).or_default();
+            if *flags & bit == 0 {
+                *flags |= bit;
+                new.push(c as usize);
+            }
+        }
+        if new.is_empty() {
+            return;
         }
         match self.events.iter_mut().find(|e| e.name == name) {
             Some(e) => e.cells.extend(new),
@@ -151,6 +182,14 @@ impl CollapseDetector {
     }
 }
 
+/// The stable id of every cell of the index (the dense index where a cell has no record).
+fn stable_ids(context: &StepContext) -> Vec<u32> {
+    let lineage = &context.population.lineage;
+    (context.index.cell_handles.iter().enumerate())
+        .map(|(c, &h)| lineage.record(h).map_or(c as u32, |r| r.id))
+        .collect()
+}
+
 impl Modifier for CollapseDetector {
     /// Only on monolayer meshes: it watches apical and basal faces and lateral edges.
     fn requires(&self) -> &'static [MeshShape] {
@@ -159,14 +198,18 @@ impl Modifier for CollapseDetector {
 
     fn after_step(&mut self, context: &StepContext) -> Result<(), Diagnosis> {
         let (index, x) = (context.index, context.positions);
-        if self.initial_areas.len() != index.cell_count() {
-            self.start(index, x);
-        }
+        let ids = stable_ids(context);
+        let min_edge = match self.min_edge {
+            Some(scale) => scale,
+            None => *self.min_edge.insert(self.edge_scale(index, x)),
+        };
+        self.follow_topology(context, &ids);
         let mut points = Vec::new();
         let mut smallest = self.min_fractions;
-        let collapsed: Vec<usize> = (0..index.cell_count())
+        let collapsed: Vec<u32> = (0..index.cell_count())
             .filter(|&c| {
-                let (now, then) = (sheet_areas(index, x, c, &mut points), self.initial_areas[c]);
+                let now = sheet_areas(index, x, c, &mut points);
+                let then = self.initial_areas[&ids[c]];
                 for k in 0..2 {
                     if then[k].is_finite() && then[k] > 0.0 {
                         smallest[k] = smallest[k].min(now[k] / then[k]);
@@ -174,10 +217,12 @@ impl Modifier for CollapseDetector {
                 }
                 (0..2).any(|k| now[k] < self.params.area_fraction * then[k])
             })
+            .map(|c| ids[c])
             .collect();
         self.min_fractions = smallest;
-        let short: Vec<usize> = (0..index.cell_count())
-            .filter(|&c| shortest_edge(index, x, c) < self.min_edge)
+        let short: Vec<u32> = (0..index.cell_count())
+            .filter(|&c| shortest_edge(index, x, c) < min_edge)
+            .map(|c| ids[c])
             .collect();
         let before = self.events.len();
         self.record("membrane_collapse", MEMBRANE, context.step, collapsed);
@@ -199,29 +244,31 @@ impl Modifier for CollapseDetector {
     }
 
     fn save_state(&self) -> serde_json::Value {
-        let events = self.events.iter();
         save_value(&SavedCollapse {
             initial_areas: (self.initial_areas.iter())
-                .map(|a| a.map(f64::to_bits))
+                .map(|(&id, a)| (id, a.map(f64::to_bits)))
                 .collect(),
             min_edge: self.min_edge,
-            flagged: self.flagged.clone(),
-            events: events
+            flagged: self.flagged.iter().map(|(&id, &f)| (id, f)).collect(),
+            events: (self.events.iter())
                 .map(|e| (e.name.to_owned(), e.step, e.cells.clone()))
                 .collect(),
             min_fractions: self.min_fractions.map(f64::to_bits),
         })
     }
 
+    /// The topology version is not saved (a resumed mesh has a new one): the first step after
+    /// a resume follows the topology again. Where the uninterrupted run follows it too (the
+    /// topology changed since its last step) both do the same; otherwise every live cell
+    /// already has its data and nothing changes.
     fn restore_state(&mut self, saved: serde_json::Value) -> Result<(), String> {
         let s: SavedCollapse = load_value(saved)?;
-        self.initial_areas = s
-            .initial_areas
-            .iter()
-            .map(|a| a.map(f64::from_bits))
+        self.initial_areas = (s.initial_areas.into_iter())
+            .map(|(id, a)| (id, a.map(f64::from_bits)))
             .collect();
         self.min_edge = s.min_edge;
-        self.flagged = s.flagged;
+        self.topology_version = None;
+        self.flagged = s.flagged.into_iter().collect();
         self.min_fractions = s.min_fractions.map(f64::from_bits);
         self.events.clear();
         for (name, step, cells) in s.events {
@@ -235,9 +282,10 @@ impl Modifier for CollapseDetector {
     }
 
     fn cell_data(&self, context: &StepContext) -> CellData {
-        let flags = (0..context.index.cell_count())
-            .map(|c| {
-                if self.flagged.get(c).is_some_and(|&f| f != 0) {
+        let flags = stable_ids(context)
+            .iter()
+            .map(|id| {
+                if self.flagged.get(id).is_some_and(|&f| f != 0) {
                     1.0
                 } else {
                     0.0
@@ -268,14 +316,15 @@ impl Modifier for CollapseDetector {
     }
 }
 
-/// What the detector keeps between steps (checkpoints): its reference areas and edge scale,
-/// the cells flagged, the events and the smallest area fractions so far.
+/// What the detector keeps between steps (checkpoints): reference areas by stable cell id, the
+/// edge scale, the event bits by stable id, the events and the smallest area fractions so far;
+/// numbers as bits. Maps are lists of pairs (JSON keys are strings).
 #[derive(serde::Serialize, serde::Deserialize)]
 struct SavedCollapse {
-    initial_areas: Vec<[u64; 2]>,
-    #[serde(with = "epivm_core::checkpoint::exact")]
-    min_edge: f64,
-    flagged: Vec<u8>,
+    initial_areas: Vec<(u32, [u64; 2])>,
+    #[serde(with = "epivm_core::checkpoint::exact::option")]
+    min_edge: Option<f64>,
+    flagged: Vec<(u32, u8)>,
     events: Vec<(String, usize, Vec<usize>)>,
     min_fractions: [u64; 2],
 }
@@ -298,141 +347,4 @@ impl FromParams for CollapseDetector {
 epivm_core::register!(Modifier, CollapseDetector, "collapse_detector", "flags membrane collapse (apical/basal area) and vanishing edges as summary events and a `collapsed` cell flag; can stop the run");
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::generators::hex_plate::HexPlate;
-
-    /// The detector's parameters as a scene file gives them.
-    fn parse(params: &str) -> Result<CollapseParams, ConfigError> {
-        let text = format!(
-            r#"Scene(name: "t", generator: (name: "g"), solver: (name: "s"),
-               modifiers: [(name: "collapse_detector", params: {params})])"#
-        );
-        let scene = epivm_core::scene::Scene::from_ron(&text, "t").unwrap();
-        scene.modifiers[0].params("modifiers[0]").parse()
-    }
-
-    #[test]
-    fn regression_the_scene_can_choose_the_action_by_name() {
-        assert_eq!(
-            parse(r#"(action: "stop")"#).unwrap().action,
-            CollapseAction::Stop
-        );
-        assert_eq!(parse("()").unwrap().action, CollapseAction::Continue);
-        let unknown = parse(r#"(action: "halt")"#).unwrap_err();
-        assert_eq!(unknown.field, "modifiers[0].params.action");
-        assert!(
-            unknown.message.contains("expected continue | stop"),
-            "{unknown}"
-        );
-        // A bare identifier loses its name in RON's untyped values: the error says what to write.
-        let bare = parse("(action: stop)").unwrap_err();
-        assert!(bare.message.contains(r#"action: "stop""#), "{bare}");
-    }
-
-    fn context<'a>(
-        population: &'a Population,
-        index: &'a MeshIndex,
-        x: &'a [Vector3<f64>],
-        step: usize,
-    ) -> StepContext<'a> {
-        StepContext {
-            step,
-            time: 0.0,
-            population,
-            index,
-            positions: x,
-        }
-    }
-
-    /// `x` with cell `c`'s apical face shrunk towards its vertex mean by `factor` (area × factor²).
-    fn squeeze_apical_face(
-        index: &MeshIndex,
-        x: &[Vector3<f64>],
-        c: usize,
-        factor: f64,
-    ) -> Vec<Vector3<f64>> {
-        let (f, _) = index.cell_face_of_kind(c, FaceKind::Apical).unwrap();
-        let ids = index.face_vertices(f);
-        let centre: Vector3<f64> =
-            ids.iter().map(|&v| x[v as usize]).sum::<Vector3<f64>>() / ids.len() as f64;
-        let mut y = x.to_vec();
-        for &v in ids {
-            y[v as usize] = centre + (x[v as usize] - centre) * factor;
-        }
-        y
-    }
-
-    #[test]
-    fn regression_a_cell_with_a_short_edge_still_records_its_membrane_collapse() {
-        // Before: one flag per cell, so the first event hid the others, and the edge scale
-        // included the (long) lateral edges.
-        let population = HexPlate::new(3, 3, 1.0).generate(0).unwrap();
-        let index = MeshIndex::build(&population.mesh);
-        let x = index.gather_positions(&population.mesh);
-        let mut detector = CollapseDetector::new(CollapseParams::default());
-        detector
-            .after_step(&context(&population, &index, &x, 1))
-            .unwrap();
-        // The regular plate's in-sheet edges all have length s_min = (2/(9G))^(1/3), G = 2.
-        let s_min = (2.0f64 / 18.0).cbrt();
-        assert!(
-            (detector.min_edge - 0.05 * s_min).abs() < 1e-12,
-            "{}",
-            detector.min_edge
-        );
-        let y = squeeze_apical_face(&index, &x, 4, 0.02);
-        detector
-            .after_step(&context(&population, &index, &y, 2))
-            .unwrap();
-        for name in ["membrane_collapse", "short_edge"] {
-            let event = detector.events.iter().find(|e| e.name == name);
-            assert!(
-                event.is_some_and(|e| e.cells.contains(&4)),
-                "{name}: {:?}",
-                detector.events
-            );
-        }
-    }
-
-    #[test]
-    fn squeezing_one_apical_face_raises_a_collapse_event_and_can_stop() {
-        let population = HexPlate::new(3, 3, 1.0).generate(0).unwrap();
-        let index = MeshIndex::build(&population.mesh);
-        let x = index.gather_positions(&population.mesh);
-        let mut detector = CollapseDetector::new(CollapseParams {
-            action: CollapseAction::Stop,
-            ..Default::default()
-        });
-        assert!(detector
-            .after_step(&context(&population, &index, &x, 1))
-            .is_ok());
-        // Shrink cell 4's apical face towards its centroid: area × 0.01.
-        let y = squeeze_apical_face(&index, &x, 4, 0.1);
-        let stopped = detector.after_step(&context(&population, &index, &y, 2));
-        assert!(
-            matches!(stopped, Err(Diagnosis::Stopped { .. })),
-            "{stopped:?}"
-        );
-        let membrane = detector
-            .events
-            .iter()
-            .find(|e| e.name == "membrane_collapse")
-            .unwrap();
-        assert!(membrane.cells.contains(&4) && membrane.step == 2);
-        // The smallest apical fraction is cell 4's: its face scaled by 0.1 about the centroid,
-        // area × 0.01 (exact for the planar regular hexagon).
-        assert!(
-            (detector.min_fractions[0] - 0.01).abs() < 1e-12,
-            "{:?}",
-            detector.min_fractions
-        );
-        assert!((detector.min_fractions[1] - 1.0).abs() < 1e-12);
-        let CellValues::Scalar(flags) =
-            &detector.cell_data(&context(&population, &index, &y, 2))[0].1
-        else {
-            panic!()
-        };
-        assert_eq!(flags[4], 1.0);
-    }
-}
+mod tests;
