@@ -102,7 +102,9 @@ pub struct SolverSpec {
 
 /// How the processes (modifiers' population hooks: growth, division, T1s, ...) interleave with
 /// the solver. Both run the same processes; they differ in when and on which clock.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize, serde::Serialize, schemars::JsonSchema)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Deserialize, serde::Serialize, schemars::JsonSchema,
+)]
 #[serde(deny_unknown_fields)]
 pub enum Dynamics {
     /// The processes run after every solver step on the solver's clock (the overdamped Euler's

@@ -131,8 +131,12 @@ impl AreaWatch {
     /// Its progress, for a checkpoint.
     pub fn save(&self) -> SavedAreaWatch {
         SavedAreaWatch {
-            window: (self.window.as_ref())
-                .map(|w| (w.areas.iter().map(|a| a.to_bits()).collect(), w.end.to_bits())),
+            window: (self.window.as_ref()).map(|w| {
+                (
+                    w.areas.iter().map(|a| a.to_bits()).collect(),
+                    w.end.to_bits(),
+                )
+            }),
             last_change: self.last_change.map(f64::to_bits),
             windows: self.windows,
         }

@@ -209,7 +209,10 @@ fn ratio(problem: &str, runs: &[Run], k: usize) {
 
 pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
     if options.plot_only {
-        let (csv, png) = (options.out().join("relax.csv"), options.out().join("relax.png"));
+        let (csv, png) = (
+            options.out().join("relax.csv"),
+            options.out().join("relax.png"),
+        );
         super::bench_relax_plot::plot(&csv, &png)?;
         println!("-> {} (from {})", png.display(), csv.display());
         return Ok(ExitCode::SUCCESS);
