@@ -3,6 +3,8 @@
 //! Boundary conditions for epivm monolayers. Each is a registered plugin that contributes an
 //! exact constraint (enforced by projection together with the volume constraint) or a load.
 
+/// The x-edges of a plate clamped at a prescribed stretch (displacement control).
+pub mod clamped_stretch;
 /// Edge stresses σxx, σyy on the rectangular plate, shared by opposing edge-node pairs.
 pub mod edge_stress;
 /// Every lateral-edge centre held on a cylinder of curvature c (axis along y).
@@ -19,6 +21,8 @@ pub mod plate_edges;
 pub mod simply_supported;
 /// Outermost lateral-edge centres of each edge kept in a common plane (a movable rigid frame).
 pub mod straight_edges;
+/// The plate's edges found once and followed through topology changes by vertex handle.
+pub mod tracked_plate_edges;
 
 #[cfg(test)]
 mod tests;
