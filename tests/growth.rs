@@ -266,3 +266,41 @@ fn growth_runs_are_bitwise_identical_on_one_and_two_threads() {
     assert!(one.2.unwrap_or(0) > 16, "divisions happened");
     assert!(one == two, "1 and 2 threads differ");
 }
+
+/// `max_sides`: every cell with more lateral sides than the limit (counted on the generated
+/// plate before any division) divides in the first pass once its target (1 here, no growth)
+/// reaches `min_volume`, and none does below it; the volume criterion (2) is never met.
+#[test]
+fn many_sided_cells_divide_early_only_above_min_volume() {
+    let many_sided = |min_volume: f64| {
+        let text = format!(
+            r#"Scene(
+                name: "many_sided_test",
+                seed: 4,
+                generator: (name: "hex_plate", params: (nx: 4, ny: 4, noise: 0.02)),
+                forces: [(name: "surface_tension")],
+                constraints: [(name: "volume_constraint")],
+                boundary_conditions: [(name: "orthogonal_boundary")],
+                modifiers: [(name: "cell_division",
+                    params: (volume: 2.0, max_sides: 5, min_volume: {min_volume}))],
+                solver: {EULER},
+            )"#
+        );
+        let mut scene = Scene::from_ron(&text, "test").unwrap();
+        scene.solver.stop.max_steps = 1;
+        let built = Simulation::build(scene.clone()).unwrap();
+        let sides = epivm_core::mesh::cell_sides(&MeshIndex::build(&built.population.mesh));
+        let expected = sides.iter().filter(|&&n| n > 5).count();
+        let (simulation, outcome, watch) = run(scene);
+        let count = |name: &str| outcome.summary.events.get(name).map_or(0, |e| e.count);
+        assert_eq!(count("division"), 0, "the volume criterion is never met");
+        assert!(watch.worst < 1e-10, "worst |V − V0| = {:e}", watch.worst);
+        let divided = count("division_many_sided");
+        assert_eq!(simulation.population.cell_count(), 16 + divided);
+        (divided + count("division_refused"), expected)
+    };
+    let (attempted, expected) = many_sided(1.0);
+    assert!(expected > 0, "the plate has cells with more than 5 sides");
+    assert_eq!(attempted, expected);
+    assert_eq!(many_sided(1.5).0, 0);
+}

@@ -18,7 +18,7 @@
 
 use epivm_core::mesh::division_plane::direction_at_angle;
 use epivm_core::mesh::{
-    apical_long_axis, apico_basal_axis, cell_volume_of, divide_cell, division_plane,
+    apical_long_axis, apico_basal_axis, cell_sides, cell_volume_of, divide_cell, division_plane,
 };
 use epivm_core::prelude::*;
 use epivm_core::rng::SplitMix64;
@@ -69,6 +69,12 @@ pub struct DivisionParams {
     orientation: Orientation,
     /// The daughters' direction (orientation "direction").
     direction: [f64; 3],
+    /// A cell with more lateral sides than this divides early, across its apical long axis,
+    /// once its target volume reaches `min_volume` (0: off). A regularisation against
+    /// many-sided cells on a free boundary, where T1s are refused and sides accumulate.
+    max_sides: usize,
+    /// The smallest target volume at which a cell with more than `max_sides` sides divides.
+    min_volume: f64,
 }
 
 impl Default for DivisionParams {
@@ -79,6 +85,8 @@ impl Default for DivisionParams {
             age: 1.0,
             orientation: Orientation::Random,
             direction: [1.0, 0.0, 0.0],
+            max_sides: 0,
+            min_volume: 1.0,
         }
     }
 }
@@ -90,6 +98,8 @@ pub struct CellDivision {
     threshold: f64,
     orientation: Orientation,
     direction: Vector3<f64>,
+    max_sides: usize,
+    min_volume: f64,
 }
 
 impl CellDivision {
@@ -100,6 +110,8 @@ impl CellDivision {
             threshold: volume,
             orientation,
             direction: Vector3::x(),
+            max_sides: 0,
+            min_volume: 1.0,
         }
     }
 
@@ -117,6 +129,13 @@ impl CellDivision {
         direction_at_angle(axis, std::f64::consts::PI * rng.uniform())
     }
 
+    /// Whether `cell` (with `sides` lateral faces) divides early by the many-sided rule.
+    fn many_sided(&self, properties: &CellProperties, cell: CellHandle, sides: usize) -> bool {
+        self.max_sides > 0
+            && sides > self.max_sides
+            && properties.get(TARGET_VOLUME, cell).unwrap_or(1.0) >= self.min_volume
+    }
+
     fn due(&self, properties: &CellProperties, cell: CellHandle, time: f64) -> bool {
         match self.criterion {
             Criterion::Volume => {
@@ -132,9 +151,20 @@ impl CellDivision {
 impl Modifier for CellDivision {
     fn update_population(&mut self, context: &mut PopulationContext) -> Result<Changes, Diagnosis> {
         let (step, time, seed) = (context.step, context.time, context.seed());
-        let mut due: Vec<(u32, CellHandle)> = (context.index().cell_handles.iter())
-            .filter(|&&c| self.due(context.properties(), c, time))
-            .map(|&c| (context.lineage().record(c).map_or(u32::MAX, |r| r.id), c))
+        let sides = cell_sides(context.index());
+        let mut due: Vec<(u32, CellHandle, bool)> = (context.index().cell_handles.iter())
+            .zip(&sides)
+            .filter_map(|(&c, &n)| {
+                let many = self.many_sided(context.properties(), c, n);
+                (many || self.due(context.properties(), c, time)).then_some((c, many))
+            })
+            .map(|(c, many)| {
+                (
+                    context.lineage().record(c).map_or(u32::MAX, |r| r.id),
+                    c,
+                    many,
+                )
+            })
             .collect();
         let mut changes = Changes::none();
         if due.is_empty() {
@@ -142,9 +172,10 @@ impl Modifier for CellDivision {
         }
         due.sort_unstable();
         let population = context.population_mut();
-        for (id, cell) in due {
+        for (id, cell, many) in due {
             let mesh = &population.mesh;
             let direction = match self.orientation {
+                _ if many => apical_long_axis(mesh, cell),
                 Orientation::Random => apico_basal_axis(mesh, cell)
                     .map(|axis| Self::random_direction(seed, step, id, &axis)),
                 Orientation::LongAxis => apical_long_axis(mesh, cell),
@@ -178,7 +209,11 @@ impl Modifier for CellDivision {
             }
             changes.topology = true;
             changes.positions = true;
-            changes.record("division");
+            changes.record(if many {
+                "division_many_sided"
+            } else {
+                "division"
+            });
         }
         Ok(changes)
     }
@@ -197,6 +232,9 @@ impl FromParams for CellDivision {
                 p.age
             }
         };
+        if p.max_sides > 0 {
+            params.require_positive("min_volume", p.min_volume)?;
+        }
         let direction = Vector3::from(p.direction);
         if p.orientation == Orientation::Direction
             && !(direction.iter().all(|x| x.is_finite()) && direction.norm() > 0.0)
@@ -208,8 +246,10 @@ impl FromParams for CellDivision {
             threshold,
             orientation: p.orientation,
             direction,
+            max_sides: p.max_sides,
+            min_volume: p.min_volume,
         })
     }
 }
 
-epivm_core::register!(Modifier, CellDivision, "cell_division", "cells divide at a target volume or an age, by a plane through the centre containing the apico-basal axis (random, long-axis or given orientation); events division and division_refused");
+epivm_core::register!(Modifier, CellDivision, "cell_division", "cells divide at a target volume or an age, by a plane through the centre containing the apico-basal axis (random, long-axis or given orientation; optionally many-sided cells early across their long axis); events division and division_refused");
