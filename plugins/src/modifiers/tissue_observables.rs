@@ -81,6 +81,23 @@ impl Modifier for TissueObservables {
         Ok(())
     }
 
+    /// The samples so far (each fraction as its bits): a resumed run's late average is the
+    /// uninterrupted run's.
+    fn save_state(&self) -> serde_json::Value {
+        let bits: Vec<Vec<u64>> = (self.samples.iter())
+            .map(|s| s.iter().map(|f| f.to_bits()).collect())
+            .collect();
+        epivm_core::checkpoint::save_value(&bits)
+    }
+
+    fn restore_state(&mut self, saved: serde_json::Value) -> Result<(), String> {
+        let bits: Vec<Vec<u64>> = epivm_core::checkpoint::load_value(saved)?;
+        self.samples = (bits.into_iter())
+            .map(|s| s.into_iter().map(f64::from_bits).collect())
+            .collect();
+        Ok(())
+    }
+
     fn at_end(&mut self, context: &StepContext, summary: &mut Summary) {
         let (index, x) = (context.index, context.positions);
         let (fractions, mean) = side_fractions(index);
