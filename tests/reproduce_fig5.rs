@@ -80,7 +80,7 @@ fn quick_fig5_facets_patterns_collapses_and_resumes() {
     assert!(num(minus, "defect_radius_excess") < 0.0);
     assert!(num(plus, "asphericity") > 3.0 * num(zero, "asphericity"));
 
-    // (c) At Γ = 3 the apical (inner) faces of the (4, 0) shell shrink to nothing: reported as
+    // (c) At Γ = 3 the apical (inner) faces of the (5, 0) shell shrink to nothing: reported as
     // detector events in the CSV and a `collapsed` cell flag in the written VTK.
     let collapse = find(&rows, "collapse", |_| true);
     assert!(

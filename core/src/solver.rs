@@ -17,8 +17,29 @@ pub struct SolverState {
     pub positions: Vec<Vector3<f64>>,
     /// Simulated time (for overdamped dynamics); iteration count for pure minimisers.
     pub time: f64,
+    /// The rounding error `time` has not absorbed yet ([`Self::advance_time`]); 0 for a new
+    /// state.
+    pub time_carry: f64,
     /// Accepted steps so far.
     pub step: usize,
+}
+
+impl SolverState {
+    /// Advances `time` by `dt` with Neumaier's compensated summation: after many steps of 0.05
+    /// the time is the correctly rounded sum (608.4, not 608.4000000000698), so stage ends,
+    /// schedules and `summary.json`'s `time` do not drift.
+    pub fn advance_time(&mut self, dt: f64) {
+        let sum = self.time + dt;
+        self.time_carry += if self.time.abs() >= dt.abs() {
+            (self.time - sum) + dt
+        } else {
+            (dt - sum) + self.time
+        };
+        // `time` is always the compensated value; the carry keeps what it could not hold.
+        let compensated = sum + self.time_carry;
+        self.time_carry -= compensated - sum;
+        self.time = compensated;
+    }
 }
 
 /// What one step achieved, measured at the state after the step.
@@ -96,5 +117,36 @@ pub trait Solver: Named + Send {
         self.initialize(system, state)
             .map(drop)
             .map_err(|d| d.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SolverState;
+
+    /// Regression (issue 16): `summary.json` had `"time": 608.4000000000698` after steps of 0.05;
+    /// a plain running sum drifts, the compensated one is the correctly rounded sum.
+    #[test]
+    fn time_after_many_steps_does_not_drift() {
+        let mut state = SolverState {
+            positions: Vec::new(),
+            time: 0.0,
+            time_carry: 0.0,
+            step: 0,
+        };
+        let mut naive = 0.0;
+        for _ in 0..12_168 {
+            state.advance_time(0.05);
+            naive += 0.05;
+        }
+        assert_ne!(
+            naive, 608.4,
+            "the plain sum drifts (else this test shows nothing)"
+        );
+        assert_eq!(state.time, 608.4);
+        for _ in 0..10 {
+            state.advance_time(0.1);
+        }
+        assert_eq!(state.time, 609.4);
     }
 }

@@ -73,8 +73,8 @@ fn fresh(
     let output = out.unwrap_or_else(|| scene.output.clone());
     let checkpointing = scene.checkpoint.is_some();
     let simulation = Simulation::build(scene)?;
-    super::run_folder::prepare_output(&output, force)?;
     tidy(&output)?;
+    super::run_folder::prepare_output(&output, force)?;
     let old = output.join(checkpoint::FILE_NAME);
     if old.exists() {
         std::fs::remove_file(&old).map_err(|e| EpivmError::io(&old, e))?;

@@ -8,10 +8,13 @@ use std::path::{Path, PathBuf};
 use epivm_core::error::{ConfigError, EpivmError};
 
 /// Whether `name` is a file an epivm run writes: `summary.json`, `checkpoint.json`, VTK frames
-/// (`.vtu`, `.vtk`) and their collections (`.pvd`, `.series`), or a temporary file of an
-/// interrupted atomic write of one.
+/// (`.vtu`, `.vtk`) and their collections (`.pvd`, `.series`). Temporary files of atomic writes
+/// (`.NAME.tmp-PID-N`) are not: those of killed writes were removed just before (`run`'s
+/// leftover clean-up), and a live writer's belong to its process.
 fn written_by_a_run(name: &str) -> bool {
-    let name = name.split(".tmp").next().unwrap_or(name);
+    if name.contains(".tmp-") {
+        return false;
+    }
     name == "summary.json"
         || name == "checkpoint.json"
         || [".vtu", ".vtk", ".pvd", ".series"]
@@ -90,11 +93,17 @@ mod tests {
             "tissue.vtk.series",
             "tissue_0000001.vtk",
             "checkpoint.json",
-            ".tissue.pvd.tmp-123-0",
         ] {
             assert!(written_by_a_run(name), "{name}");
         }
-        for name in ["notes.txt", "scene.ron", "plot.png", "vtu"] {
+        // Temporary files: removed beforehand when stale, a live writer's otherwise.
+        for name in [
+            "notes.txt",
+            "scene.ron",
+            "plot.png",
+            "vtu",
+            ".tissue.pvd.tmp-123-0",
+        ] {
             assert!(!written_by_a_run(name), "{name}");
         }
     }

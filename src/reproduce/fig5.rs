@@ -178,7 +178,8 @@ fn full_or_quick_plan(quick: bool) -> Plan {
             sizes: vec![3, 10],
             chiral: vec![(2, 1)],
             deltas: vec![-0.3, 0.0, 0.3],
-            collapse: vec![(3.0, 4)],
+            // (5, 0): cells of Γ = 3 (h_min 3.46) are too tall to close a (4, 0) shell.
+            collapse: vec![(3.0, 5)],
             stability_sizes: vec![3],
             ref_sizes: vec![(4, 0)],
             ref_gammas: vec![30.0, 300.0, 3000.0],

@@ -98,6 +98,7 @@ pub fn relax(
     let mut state = SolverState {
         positions: x,
         time: 0.0,
+        time_carry: 0.0,
         step: 0,
     };
     system.restore(&mut state.positions, 0).unwrap();

@@ -60,6 +60,9 @@ pub struct Checkpoint {
     /// Simulated time.
     #[serde(with = "exact")]
     pub time: f64,
+    /// The time's compensation carry ([`crate::solver::SolverState::advance_time`]).
+    #[serde(default, with = "exact")]
+    pub time_carry: f64,
     /// Positions in index order.
     #[serde(with = "exact::vectors")]
     pub positions: Vec<nalgebra::Vector3<f64>>,

@@ -21,6 +21,7 @@ impl Simulation {
             scene: fingerprint(&self.scene),
             step: self.state.step,
             time: self.state.time,
+            time_carry: self.state.time_carry,
             positions: self.state.positions.clone(),
             mesh: self.population.mesh.save(),
             properties: self.population.properties.save(),
@@ -74,6 +75,7 @@ impl Simulation {
         self.state.positions = c.positions;
         self.state.step = c.step;
         self.state.time = c.time;
+        self.state.time_carry = c.time_carry;
         (self.lifecycle)
             .setup(population, &mut self.system, &self.state.positions)
             .map_err(|e| format!("set-up on the restored population: {e}"))?;

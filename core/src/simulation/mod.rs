@@ -193,6 +193,7 @@ impl Simulation {
             state: SolverState {
                 positions,
                 time: 0.0,
+                time_carry: 0.0,
                 step: 0,
             },
             solver,

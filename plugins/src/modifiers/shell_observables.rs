@@ -234,13 +234,14 @@ mod tests {
     }
 
     /// The (1, 0) shell: 12 pentagonal prisms on a regular dodecahedron, apical vertices on the
-    /// sphere of radius R_a, basal ones on R_b (the generator's radii).
+    /// sphere of radius R_a, basal ones on R_b (the generator's radii). At Γ = 0.7: cells of
+    /// Γ = 1 are too tall to close 12 cells (the generator refuses them).
     fn dodecahedral_shell() -> (MeshIndex, Vec<Vector3<f64>>, f64, f64) {
         let shell = CasparKlug {
             h: 1,
             k: 0,
-            gamma_apical: 1.0,
-            gamma_basal: 1.0,
+            gamma_apical: 0.7,
+            gamma_basal: 0.7,
             gamma_lateral: 1.0,
             start_radius: Default::default(),
         };

@@ -178,7 +178,7 @@ impl Solver for AdaptiveEuler {
         let ((trial, next, err), rejected) = accepted?;
         let report = next.report(dt, rejected);
         state.positions = trial;
-        state.time += dt;
+        state.advance_time(dt);
         self.current = Some(next);
         let grown = dt * self.factor(err);
         self.dt = grown.clamp(self.params.dt_min, self.params.dt_max);

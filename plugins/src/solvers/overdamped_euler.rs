@@ -166,7 +166,7 @@ impl Solver for OverdampedEuler {
         let ((trial, next), rejected) = accepted?;
         let report = next.report(dt, rejected);
         state.positions = trial;
-        state.time += dt;
+        state.advance_time(dt);
         self.current = Some(next);
         if rejected == 0 {
             self.dt = (self.dt * 1.25).min(nominal);

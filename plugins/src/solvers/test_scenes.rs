@@ -76,6 +76,7 @@ pub fn relax(scene: Scene, mut solver: Box<dyn Solver>, max_steps: usize) -> Rel
     let mut state = SolverState {
         positions,
         time: 0.0,
+        time_carry: 0.0,
         step: 0,
     };
     system.restore(&mut state.positions, 0).unwrap();
