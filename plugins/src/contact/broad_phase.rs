@@ -3,6 +3,7 @@
 use epivm_core::geometry::centroid;
 use epivm_core::mesh::MeshIndex;
 use nalgebra::Vector3;
+use rayon::prelude::*;
 use rstar::{RTree, RTreeObject, AABB};
 
 use super::triangles::triangles_intersect;
@@ -64,20 +65,22 @@ fn share_a_vertex(a: &FanTriangle, b: &FanTriangle, index: &MeshIndex) -> bool {
 }
 
 /// Every pair (i, j), i < j, of interpenetrating triangles of faces that share no vertex,
-/// sorted: the same list whatever the thread count or the tree's internal order.
+/// sorted: the same list whatever the thread count or the tree's internal order. The queries
+/// run in parallel (each triangle's are independent; the sort makes the order the same).
 pub fn intersecting_pairs(index: &MeshIndex, triangles: &[FanTriangle]) -> Vec<(usize, usize)> {
     let tree = RTree::bulk_load(triangles.to_vec());
-    let mut pairs = Vec::new();
-    for a in triangles {
-        for b in tree.locate_in_envelope_intersecting(&a.envelope()) {
-            if b.id > a.id
-                && !share_a_vertex(a, b, index)
-                && triangles_intersect(&a.corners, &b.corners)
-            {
-                pairs.push((a.id, b.id));
-            }
-        }
-    }
+    let mut pairs: Vec<(usize, usize)> = triangles
+        .par_iter()
+        .flat_map_iter(|a| {
+            (tree.locate_in_envelope_intersecting(&a.envelope()))
+                .filter(|b| {
+                    b.id > a.id
+                        && !share_a_vertex(a, b, index)
+                        && triangles_intersect(&a.corners, &b.corners)
+                })
+                .map(|b| (a.id, b.id))
+        })
+        .collect();
     pairs.sort_unstable();
     pairs
 }
