@@ -4,12 +4,15 @@ use std::path::PathBuf;
 
 /// A bad parameter or scene entry; `field` is a path such as `generator.params.nx`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field}: {message}")]
+#[error("{}{field}: {message}", .location.as_ref().map(|l| format!("{l}: ")).unwrap_or_default())]
 pub struct ConfigError {
     /// Where in the scene: `forces[0].params.gamma`, `solver.name`, ...
     pub field: String,
     /// What is wrong with it (one line).
     pub message: String,
+    /// Where `field` is written in the scene file (`file:line:column`), once known: see
+    /// [`ConfigError::located`]. Printed before the field.
+    pub location: Option<crate::source_location::SourceLocation>,
 }
 
 impl ConfigError {
@@ -18,6 +21,7 @@ impl ConfigError {
         Self {
             field: field.into(),
             message: message.into(),
+            location: None,
         }
     }
     /// Prefixes the field path, e.g. `nx` inside `generator.params` becomes `generator.params.nx`.
@@ -27,6 +31,21 @@ impl ConfigError {
         } else {
             format!("{prefix}.{}", self.field)
         };
+        self
+    }
+    /// Adds where the field is written in `text`, the scene file `file`
+    /// ([`crate::source_location::locate`]: the field's value, or its deepest written entry).
+    /// Unchanged when the field is not a path in the scene (e.g. it names the file itself).
+    pub fn located(mut self, file: &str, text: &str) -> Self {
+        if self.location.is_none() && self.field != file {
+            if let Some((line, column)) = crate::source_location::locate(text, &self.field) {
+                self.location = Some(crate::source_location::SourceLocation {
+                    file: file.to_owned(),
+                    line,
+                    column,
+                });
+            }
+        }
         self
     }
 }
@@ -151,6 +170,15 @@ pub enum EpivmError {
 }
 
 impl EpivmError {
+    /// A configuration error with where its field is written in the scene file `file` (see
+    /// [`ConfigError::located`]); other errors unchanged.
+    pub fn located(self, file: &str, text: &str) -> Self {
+        match self {
+            Self::Config(e) => Self::Config(e.located(file, text)),
+            other => other,
+        }
+    }
+
     /// An I/O error at `path`.
     pub fn io(path: impl Into<PathBuf>, error: impl std::fmt::Display) -> Self {
         Self::Io {

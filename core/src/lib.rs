@@ -58,6 +58,8 @@ pub mod scene;
 pub mod simulation;
 /// The solver trait.
 pub mod solver;
+/// Where a scene field is written (line and column), for errors.
+pub mod source_location;
 /// Stability of equilibria: lowest eigenvalues of the constrained Hessian.
 pub mod stability;
 /// The paper's stopping rule: the largest face-area change over a window.

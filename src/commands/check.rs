@@ -4,7 +4,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use epivm_core::error::EpivmError;
-use epivm_core::scene::Scene;
 use epivm_core::simulation::Simulation;
 
 #[derive(clap::Args)]
@@ -14,9 +13,10 @@ pub struct CheckArgs {
 }
 
 pub fn check(args: CheckArgs) -> Result<ExitCode, EpivmError> {
-    let scene = Scene::from_file(&args.scene)?;
+    let (text, scene) = super::read_scene(&args.scene)?;
     let name = scene.name.clone();
-    let simulation = Simulation::build(scene)?;
+    let simulation = Simulation::build(scene)
+        .map_err(|e| e.located(&args.scene.display().to_string(), &text))?;
     // The worst constraint residual of the generated state (any constraint, not only volumes).
     let residual = simulation
         .system

@@ -25,3 +25,19 @@ pub mod sweep;
 pub mod theory;
 /// `tissue_sides.png` from a growth run's `tissue.csv`.
 pub mod tissue_plot;
+
+use std::path::Path;
+
+use epivm_core::error::{ConfigError, EpivmError};
+use epivm_core::scene::Scene;
+
+/// A scene file's text and its scene; an error in a field gives where the field is written
+/// (`file:line:column`). Errors that come later from the same text (a plugin's parameters,
+/// read when the simulation is built) are located with [`EpivmError::located`] and the text.
+pub fn read_scene(path: &Path) -> Result<(String, Scene), EpivmError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ConfigError::new(&origin, format!("cannot read scene: {e}")))?;
+    let scene = Scene::from_ron(&text, &origin).map_err(|e| e.located(&origin, &text))?;
+    Ok((text, scene))
+}

@@ -7,7 +7,6 @@ use std::process::ExitCode;
 
 use epivm_core::checkpoint;
 use epivm_core::error::{ConfigError, EpivmError};
-use epivm_core::scene::Scene;
 use epivm_core::simulation::Simulation;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -63,16 +62,11 @@ fn fresh(
     out: Option<PathBuf>,
     force: bool,
 ) -> Result<(Simulation, PathBuf), EpivmError> {
-    let text = std::fs::read_to_string(scene_path).map_err(|e| {
-        ConfigError::new(
-            scene_path.display().to_string(),
-            format!("cannot read scene: {e}"),
-        )
-    })?;
-    let scene = Scene::from_ron(&text, &scene_path.display().to_string())?;
+    let (text, scene) = super::read_scene(scene_path)?;
     let output = out.unwrap_or_else(|| scene.output.clone());
     let checkpointing = scene.checkpoint.is_some();
-    let simulation = Simulation::build(scene)?;
+    let origin = scene_path.display().to_string();
+    let simulation = Simulation::build(scene).map_err(|e| e.located(&origin, &text))?;
     tidy(&output)?;
     super::run_folder::prepare_output(&output, force)?;
     let old = output.join(checkpoint::FILE_NAME);
@@ -106,9 +100,10 @@ fn resumed(dir: &Path, scene_path: Option<&Path>) -> Result<Simulation, EpivmErr
     if !scene_path.exists() && !dir.join(checkpoint::FILE_NAME).exists() {
         checkpoint::read_checkpoint(dir, "--resume")?; // says why there is none
     }
-    let scene = Scene::from_file(scene_path)?;
+    let (text, scene) = super::read_scene(scene_path)?;
     tidy(dir)?;
     Simulation::resume(scene, dir, "--resume")
+        .map_err(|e| e.located(&scene_path.display().to_string(), &text))
 }
 
 /// Removes what killed writes left in `dir` (their processes are gone), saying so.
