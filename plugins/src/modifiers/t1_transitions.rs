@@ -11,14 +11,24 @@
 //! stays refused. The summary's observables count both and the refusals by reason.
 //!
 //! The new edge must be longer than the threshold, or it would be swapped back at once.
+//!
+//! At the free boundary of a plate (`free_boundary: "rearrange"`; the default `"refuse"` keeps
+//! the interior exchange only) a short edge the interior T1 refuses there gets what Chaste's
+//! `MutableVertexMesh` does: a free-boundary T1 (`epivm_core::mesh::free_boundary_t1`) for an
+//! edge with one end on the boundary or a boundary edge between two shared ends (events
+//! `t1_boundary`), and a merge (`epivm_core::mesh::merge_boundary_edge`) of a boundary edge
+//! with an end in one cell only (events `boundary_merge`). A refused one is `t1_refused` with
+//! the last operation's reason.
 
 use std::collections::{BTreeMap, BTreeSet};
 
 use epivm_core::checkpoint::{handle_bits, handle_from_bits, load_value, save_value};
-use epivm_core::mesh::{t1_transition, T1Lengths, T1Refusal};
+use epivm_core::mesh::{
+    free_boundary_t1, merge_boundary_edge, t1_transition, MergeRefusal, T1Lengths, T1Refusal,
+};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::t1_selection::{short_edges, LengthMeasure};
 
@@ -36,6 +46,22 @@ pub struct T1Params {
     /// "mean".
     #[serde(deserialize_with = "epivm_core::params::named")]
     length: LengthMeasure,
+    /// Short edges at the free boundary: "refuse" (interior T1s only) or "rearrange"
+    /// (free-boundary T1s and merges of boundary edges, as Chaste's mutable vertex mesh).
+    #[serde(deserialize_with = "epivm_core::params::named")]
+    free_boundary: FreeBoundary,
+}
+
+/// What `t1_transitions` does with a short edge at the free boundary.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+// Variants without doc comments: schemars then lists the names as a plain string enum.
+pub enum FreeBoundary {
+    // Refused (an event `t1_refused`).
+    #[default]
+    Refuse,
+    // A free-boundary T1, or a merge of a boundary edge with an end in one cell.
+    Rearrange,
 }
 
 impl Default for T1Params {
@@ -45,6 +71,7 @@ impl Default for T1Params {
             new_length: 0.0,
             rearrangement_ratio: 1.5,
             length: LengthMeasure::Both,
+            free_boundary: FreeBoundary::Refuse,
         }
     }
 }
@@ -55,9 +82,12 @@ pub struct T1Transitions {
     threshold: f64,
     new_length: f64,
     measure: LengthMeasure,
+    free_boundary: FreeBoundary,
     /// Short edges refused in the last pass (reported once, not every step).
     refused_last: BTreeSet<(VertexHandle, VertexHandle)>,
     performed: usize,
+    boundary_performed: usize,
+    merges: usize,
     refusals: BTreeMap<&'static str, usize>,
 }
 
@@ -68,20 +98,69 @@ impl T1Transitions {
             threshold,
             new_length,
             measure,
+            free_boundary: FreeBoundary::Refuse,
             refused_last: BTreeSet::new(),
             performed: 0,
+            boundary_performed: 0,
+            merges: 0,
             refusals: BTreeMap::new(),
         }
     }
 
-    /// T1s performed so far.
+    /// The same, with short edges at the free boundary handled as `free_boundary` says.
+    pub fn with_free_boundary(mut self, free_boundary: FreeBoundary) -> Self {
+        self.free_boundary = free_boundary;
+        self
+    }
+
+    /// Interior T1s performed so far.
     pub fn performed(&self) -> usize {
         self.performed
+    }
+
+    /// Free-boundary T1s and boundary merges performed so far.
+    pub fn boundary_performed(&self) -> (usize, usize) {
+        (self.boundary_performed, self.merges)
+    }
+
+    /// One short edge: the interior T1, else (where allowed) the free-boundary operations.
+    /// Returns the event and the cells it changed, or the refusal's reason.
+    fn rearrange(
+        &self,
+        mesh: &mut Mesh,
+        p: VertexHandle,
+        q: VertexHandle,
+        lengths: T1Lengths,
+    ) -> Result<(&'static str, Vec<CellHandle>), &'static str> {
+        let refusal = match t1_transition(mesh, p, q, lengths) {
+            Ok(outcome) => {
+                return Ok((
+                    "t1",
+                    outcome.lost.into_iter().chain(outcome.gained).collect(),
+                ))
+            }
+            Err(refusal) => refusal,
+        };
+        let at_boundary = matches!(
+            refusal,
+            T1Refusal::BoundaryEdge | T1Refusal::BoundaryVertex { .. }
+        );
+        if !at_boundary || self.free_boundary == FreeBoundary::Refuse {
+            return Err(reason(&refusal));
+        }
+        match free_boundary_t1(mesh, p, q, lengths) {
+            Ok(outcome) => Ok(("t1_boundary", outcome.cells)),
+            Err(T1Refusal::BoundaryVertex { cells: 1 }) => match merge_boundary_edge(mesh, p, q) {
+                Ok(merge) => Ok(("boundary_merge", mesh.vertex_cells(merge.kept))),
+                Err(refusal) => Err(merge_reason(&refusal)),
+            },
+            Err(refusal) => Err(reason(&refusal)),
+        }
     }
 }
 
 /// Every name [`reason`] gives (a checkpoint's counts are read back through it).
-const REASONS: [&str; 11] = [
+const REASONS: [&str; 16] = [
     "not_monolayer",
     "not_an_apical_edge",
     "boundary_edge",
@@ -93,6 +172,11 @@ const REASONS: [&str; 11] = [
     "would_invert",
     "bad_length",
     "malformed",
+    "interior_edge",
+    "would_split",
+    "not_on_boundary",
+    "both_ends_shared",
+    "edge_exists",
 ];
 
 /// What the modifier keeps between steps (checkpoints): the edges refused last time (reported
@@ -101,6 +185,10 @@ const REASONS: [&str; 11] = [
 struct SavedT1 {
     refused_last: Vec<(u64, u64)>,
     performed: usize,
+    #[serde(default)]
+    boundary_performed: usize,
+    #[serde(default)]
+    merges: usize,
     refusals: Vec<(String, usize)>,
 }
 
@@ -118,6 +206,22 @@ fn reason(refusal: &T1Refusal) -> &'static str {
         T1Refusal::WouldInvert { .. } => "would_invert",
         T1Refusal::BadLength(_) => "bad_length",
         T1Refusal::Malformed(_) => "malformed",
+        T1Refusal::InteriorEdge => "interior_edge",
+        T1Refusal::WouldSplit => "would_split",
+    }
+}
+
+/// A short name of a merge's refusal, for the summary.
+fn merge_reason(refusal: &MergeRefusal) -> &'static str {
+    match refusal {
+        MergeRefusal::NotMonolayer => "not_monolayer",
+        MergeRefusal::NotAnApicalEdge => "not_an_apical_edge",
+        MergeRefusal::NotOnBoundary => "not_on_boundary",
+        MergeRefusal::BothEndsShared => "both_ends_shared",
+        MergeRefusal::TooFewSides { .. } => "triangle",
+        MergeRefusal::EdgeExists => "edge_exists",
+        MergeRefusal::WouldInvert { .. } => "would_invert",
+        MergeRefusal::Malformed(_) => "malformed",
     }
 }
 
@@ -146,18 +250,22 @@ impl Modifier for T1Transitions {
             {
                 continue; // measured again after the next step
             }
-            match t1_transition(mesh, edge.p, edge.q, lengths) {
-                Ok(outcome) => {
-                    touched.extend(outcome.lost.into_iter().chain(outcome.gained));
-                    self.performed += 1;
+            match self.rearrange(mesh, edge.p, edge.q, lengths) {
+                Ok((event, cells)) => {
+                    touched.extend(cells);
+                    match event {
+                        "t1" => self.performed += 1,
+                        "t1_boundary" => self.boundary_performed += 1,
+                        _ => self.merges += 1,
+                    }
                     changes.topology = true;
                     changes.positions = true;
-                    changes.record("t1");
+                    changes.record(event);
                 }
-                Err(refusal) => {
+                Err(reason) => {
                     refused_now.insert((edge.p, edge.q));
                     if !self.refused_last.contains(&(edge.p, edge.q)) {
-                        *self.refusals.entry(reason(&refusal)).or_default() += 1;
+                        *self.refusals.entry(reason).or_default() += 1;
                         changes.record("t1_refused");
                     }
                 }
@@ -176,6 +284,8 @@ impl Modifier for T1Transitions {
                 .map(|(p, q)| (key(p), key(q)))
                 .collect(),
             performed: self.performed,
+            boundary_performed: self.boundary_performed,
+            merges: self.merges,
             refusals: (self.refusals.iter())
                 .map(|(r, n)| (r.to_string(), *n))
                 .collect(),
@@ -188,6 +298,8 @@ impl Modifier for T1Transitions {
         let edges = saved.refused_last.into_iter();
         self.refused_last = edges.map(|(p, q)| (handle(p), handle(q))).collect();
         self.performed = saved.performed;
+        self.boundary_performed = saved.boundary_performed;
+        self.merges = saved.merges;
         self.refusals.clear();
         for (name, count) in saved.refusals {
             let known = REASONS.iter().find(|r| **r == name);
@@ -200,6 +312,11 @@ impl Modifier for T1Transitions {
     fn at_end(&mut self, _context: &StepContext, summary: &mut Summary) {
         let observables = &mut summary.observables;
         observables.insert("t1_performed".into(), self.performed.into());
+        if self.free_boundary == FreeBoundary::Rearrange {
+            let boundary = self.boundary_performed.into();
+            observables.insert("t1_boundary_performed".into(), boundary);
+            observables.insert("boundary_merges".into(), self.merges.into());
+        }
         for (reason, count) in &self.refusals {
             observables.insert(format!("t1_refused_{reason}"), (*count).into());
         }
@@ -226,11 +343,12 @@ impl FromParams for T1Transitions {
                 ),
             ));
         }
-        Ok(T1Transitions::new(p.threshold, new_length, p.length))
+        Ok(T1Transitions::new(p.threshold, new_length, p.length)
+            .with_free_boundary(p.free_boundary))
     }
 }
 
-epivm_core::register!(Modifier, T1Transitions, "t1_transitions", "T1 transitions (neighbour exchange, both sheets at once) of edges shorter than a threshold, between steps; events t1 and t1_refused");
+epivm_core::register!(Modifier, T1Transitions, "t1_transitions", "T1 transitions (neighbour exchange, both sheets at once) of edges shorter than a threshold, between steps, optionally at the free boundary too; events t1, t1_boundary, boundary_merge and t1_refused");
 
 #[cfg(test)]
 mod tests {
