@@ -30,6 +30,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// How its points are drawn.
     pub marker: Marker,
+    /// The last states of this series' runs that a cap stopped: crosses in the series' colour,
+    /// never joined by lines.
+    pub capped: Vec<(f64, f64)>,
 }
 
 /// A point marker.
@@ -37,7 +40,8 @@ pub struct Series {
 pub enum Marker {
     /// A filled circle in the series' colour.
     Circle,
-    /// A black cross, never joined by lines (e.g. runs that hit a cap).
+    /// A black cross, never joined by lines (e.g. runs that hit a cap; with no points: a
+    /// legend entry for the coloured crosses of [`Series::capped`]).
     Cross,
 }
 
@@ -47,6 +51,7 @@ impl Series {
             label: label.into(),
             points,
             marker: Marker::Circle,
+            capped: Vec::new(),
         }
     }
 }
@@ -153,14 +158,18 @@ pub fn write_png(path: &Path, chart: &Chart, series: &[Series]) -> Result<(), Ep
     let kept: Vec<Series> = series
         .iter()
         .map(|s| {
-            let points = s.points.iter().copied().filter(|p| usable(p, chart));
+            let usable = |points: &[(f64, f64)]| {
+                let kept = points.iter().copied().filter(|p| usable(p, chart));
+                kept.collect::<Vec<_>>()
+            };
             Series {
-                points: points.collect(),
+                points: usable(&s.points),
+                capped: usable(&s.capped),
                 ..s.clone()
             }
         })
         .collect();
-    let all = || kept.iter().flat_map(|s| s.points.iter());
+    let all = || kept.iter().flat_map(|s| s.points.iter().chain(&s.capped));
     let xs = range(all().map(|p| p.0), chart.x_scale);
     let mut ys = range(all().map(|p| p.1), chart.y_scale);
     ys.end = match chart.y_scale {
@@ -254,6 +263,8 @@ where
         )?
         .label(&s.label)
         .legend(move |(x, y)| Circle::new((x + 10, y), 5, colour(i).filled()));
+        let cross = |&p| Cross::new(p, 7, colour(i).stroke_width(2));
+        ctx.draw_series(s.capped.iter().map(cross))?;
     }
     ctx.configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)

@@ -4,7 +4,8 @@
 //!
 //! One series per problem and solver: (wall time, relative energy error) of each target it
 //! reached (the 1e-7 target is left out, as the benchmark's table has it beside 1e-6 and 1e-8).
-//! Runs that hit the wall-time cap (`note` "capped at …") are black crosses at their last state.
+//! Runs that hit the wall-time cap (`note` "capped at …") are crosses in their run's colour at
+//! their last state, with one black cross in the legend saying so.
 
 use std::path::Path;
 
@@ -74,13 +75,14 @@ pub fn series_from_csv(text: &str) -> Result<Vec<Series>, String> {
             }
         } else if f[note].starts_with("capped") {
             cap_label.get_or_insert_with(|| f[note].clone());
-            if !capped.points.contains(&point) {
-                capped.points.push(point);
+            let run = series.last_mut().expect("pushed");
+            if !run.capped.contains(&point) {
+                run.capped.push(point);
             }
         }
     }
     if let Some(cap) = cap_label {
-        capped.label = format!("{cap} (not converged; last state)");
+        capped.label = format!("{cap} (not converged; last state, in its run's colour)");
         series.push(capped);
     }
     Ok(series)
@@ -120,12 +122,15 @@ mod tests {
         assert_eq!(series.len(), 3);
         assert_eq!(series[0].points, vec![(1.5, 1e-5)]);
         assert_eq!(series[1].points, vec![(0.6, 1e-12)], "1e-7 left out");
-        assert_eq!(series[2].marker, Marker::Cross);
         assert_eq!(
-            series[2].points,
+            series[0].capped,
             vec![(240.0, 2e-5)],
-            "one cross per capped run"
+            "one cross per capped run, on its own series"
         );
+        assert!(series[1].capped.is_empty());
+        // The legend's entry for the crosses: no points of its own.
+        assert_eq!(series[2].marker, Marker::Cross);
+        assert!(series[2].points.is_empty() && series[2].capped.is_empty());
         assert!(series[2].label.starts_with("capped at 240 s"));
     }
 }
