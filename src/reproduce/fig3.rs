@@ -19,8 +19,8 @@
 //!
 //! E_FEM is the stretching energy of the sphere's deflection on the Lx × Ly rectangle
 //! (supplement V; Lx = √3 nx s, Ly = 3/2 ny s with N ζ s² = A), μ = G/2, λ = G, Richardson-
-//! extrapolated from 64² and 128² elements. Dashed: the exact mean-field bent-cell energy
-//! (supplement III before its Taylor expansion), with k_c on the cylinder.
+//! extrapolated from 64² and 128² elements. A pale band beneath each line: the exact mean-field
+//! bent-cell energy (supplement III before its Taylor expansion), with k_c on the cylinder.
 
 use epivm_core::error::EpivmError;
 use epivm_plugins::theory::bending::{bending_rigidity, saddle_splay_modulus};

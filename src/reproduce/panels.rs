@@ -147,10 +147,12 @@ pub(super) fn fig3(
                 let (k, s) = fig3::exact(g, c, k_c);
                 (c, if sphere { s - 2.0 * kt } else { k })
             });
+            // Within a line width of Eq. (5) at small c: a band beneath it, not a dashed line
+            // hidden under the solid one.
             curves.push(Curve {
                 points: nonlinear.collect(),
                 colour,
-                line: Line::Dashed,
+                line: Line::Band,
             });
             for (m, &(nx, ny)) in sizes.iter().enumerate() {
                 let points = rows
@@ -212,8 +214,8 @@ pub(super) fn fig3(
         format!("theory Eq. (5), fitted k_c = {k_c:.3}"),
     ));
     keys.push((
-        Key::Line(Line::Dashed),
-        "exact mean-field bent cell (suppl. III)".into(),
+        Key::Line(Line::Band),
+        "exact mean-field bent cell (suppl. III), beneath".into(),
     ));
     plots::write_figure(path, &[panel(false), panel(true)], &keys, 2)
 }

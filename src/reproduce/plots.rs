@@ -25,6 +25,9 @@ pub enum Line {
     Solid,
     Dashed,
     Dotted,
+    /// A wide pale band drawn beneath every other curve: a curve that runs on top of another
+    /// one (within a line width) stays visible as the band's edges around it.
+    Band,
 }
 
 /// A theory curve.
@@ -105,6 +108,10 @@ fn line_style(colour: RGBColor) -> ShapeStyle {
     colour.stroke_width(2)
 }
 
+fn band_style(colour: RGBColor) -> ShapeStyle {
+    colour.mix(0.3).stroke_width(9)
+}
+
 fn draw_panel(area: &Area, panel: &Panel) -> Result<()> {
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 22))
@@ -122,10 +129,16 @@ fn draw_panel(area: &Area, panel: &Panel) -> Result<()> {
         .x_label_formatter(&|v| format!("{v:.2}"))
         .y_label_formatter(&|v| format!("{v:.2}"))
         .draw()?;
-    for curve in &panel.curves {
+    // Bands first: they lie beneath the lines and the points.
+    let (bands, lines): (Vec<&Curve>, Vec<&Curve>) =
+        panel.curves.iter().partition(|c| c.line == Line::Band);
+    for curve in bands.into_iter().chain(lines) {
         let points = curve.points.iter().copied().filter(|p| p.1.is_finite());
         let style = line_style(curve.colour);
         match curve.line {
+            Line::Band => chart
+                .draw_series(LineSeries::new(points, band_style(curve.colour)))
+                .map(|_| ())?,
             Line::Solid => chart
                 .draw_series(LineSeries::new(points, style))
                 .map(|_| ())?,
@@ -180,11 +193,16 @@ fn draw_legend(area: &Area, keys: &[(Key, String)], columns: usize, panels: usiz
                 area.draw(&Rectangle::new([(x, y - 6), (x + 28, y + 6)], c.filled()))?
             }
             Key::Marker(m) => draw_marker(area, (x + 14, y), *m, BLACK)?,
+            Key::Line(Line::Band) => area.draw(&PathElement::new(
+                vec![(x, y), (x + 30, y)],
+                band_style(BLACK),
+            ))?,
             Key::Line(l) => {
                 let segments: Vec<(i32, i32)> = match l {
                     Line::Solid => vec![(0, 30)],
                     Line::Dashed => vec![(0, 9), (15, 24)],
                     Line::Dotted => vec![(0, 2), (7, 9), (14, 16), (21, 23), (28, 30)],
+                    Line::Band => unreachable!("drawn above"),
                 };
                 for (a, b) in segments {
                     area.draw(&PathElement::new(
