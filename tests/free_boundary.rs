@@ -4,15 +4,18 @@
 //! characteristic, changes the vertex, face, contact and side counts exactly as the operation
 //! says, and leaves every volume at its target to 1e-10 after `restore`; the two T1 kinds are
 //! each other's inverse; refusals change nothing; a soak of random boundary operations on a
-//! relaxing plate stays valid and exact and is bitwise identical on 1 and 2 threads.
+//! relaxing plate stays valid and exact and is bitwise identical on 1 and 2 threads; a boundary
+//! cell is extruded with the boundary retracting around the gap.
 
 mod t1_support;
 
 use std::collections::BTreeSet;
 
+use epivm_core::geometry::cell_volume;
 use epivm_core::mesh::{
-    check_after_operation, euler_characteristic, free_boundary_t1, merge_boundary_edge, validate,
-    BoundaryT1Kind, CellHandle, MergeRefusal, Mesh, T1Lengths, T1Refusal, VertexHandle,
+    check_after_operation, euler_characteristic, extrude_boundary_cell, free_boundary_t1,
+    merge_boundary_edge, validate, BoundaryExtrusionRefusal, BoundaryT1Kind, CellHandle,
+    MergeRefusal, Mesh, T1Lengths, T1Refusal, VertexHandle,
 };
 use epivm_core::prelude::*;
 use epivm_core::rng::SplitMix64;
@@ -367,4 +370,63 @@ fn random_boundary_operations_on_a_relaxing_plate_stay_valid_exact_and_thread_in
     );
     assert!(one.max_volume_error < 1e-10);
     assert!(one == two, "1 and 2 threads differ");
+}
+
+/// A boundary cell leaves the layer and the boundary retracts: no remaining vertex moves (every
+/// other cell's volume bitwise unchanged, so the total drops by exactly the cell's), the mesh is
+/// valid with its Euler characteristic, the cell's neighbours keep their side counts, and the
+/// cell's own vertices go; a cell away from the boundary is refused.
+#[test]
+fn a_boundary_cell_is_extruded_and_the_boundary_retracts_around_the_gap() {
+    let mut population = plate(5, 5, 1.0, 0.02, 3);
+    assert!(restore_in_place(&mut population) < 1e-10);
+    let mesh = &mut population.mesh;
+    let euler = euler_characteristic(mesh);
+    let boundary = boundary_cells(mesh);
+    let cell = *boundary.iter().find(|&&c| sides(mesh, c) == 6).unwrap();
+    let inner = mesh
+        .cells()
+        .map(|(c, _)| c)
+        .find(|c| !boundary.contains(c))
+        .unwrap();
+    assert_eq!(
+        extrude_boundary_cell(mesh, inner),
+        Err(BoundaryExtrusionRefusal::NotOnBoundary)
+    );
+    let volumes = |m: &Mesh| -> Vec<(CellHandle, u64)> {
+        let index = MeshIndex::build(m);
+        let x = index.gather_positions(m);
+        (0..index.cell_count())
+            .map(|c| (index.cell_handles[c], cell_volume(&index, &x, c).to_bits()))
+            .collect()
+    };
+    let (before, sides_before) = (volumes(mesh), side_counts(mesh));
+    let vertices = mesh.vertex_count();
+
+    let extrusion = extrude_boundary_cell(mesh, cell).unwrap();
+    check_after_operation(mesh, euler).unwrap();
+    assert!(mesh.cell(cell).is_none());
+    let expected: Vec<(CellHandle, u64)> =
+        before.iter().copied().filter(|&(c, _)| c != cell).collect();
+    assert_eq!(
+        volumes(mesh),
+        expected,
+        "every other volume bitwise unchanged"
+    );
+    let sides_expected: Vec<(CellHandle, usize)> = sides_before
+        .iter()
+        .copied()
+        .filter(|&(c, _)| c != cell)
+        .collect();
+    assert_eq!(side_counts(mesh), sides_expected);
+    let own = extrusion.removed_vertices.len();
+    assert!(
+        own >= 1 && extrusion.neighbours.len() + own + 1 == 6,
+        "a hexagon on one boundary arc"
+    );
+    assert_eq!(mesh.vertex_count(), vertices - 2 * own);
+    assert!(extrusion
+        .neighbours
+        .iter()
+        .all(|n| boundary_cells(mesh).contains(n)));
 }

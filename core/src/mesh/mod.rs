@@ -4,6 +4,8 @@
 
 /// Incremental face → cells and vertex → faces adjacency.
 pub mod adjacency;
+/// Extrusion of a cell on the free boundary: removed, the boundary retracts around the gap.
+pub mod boundary_extrusion;
 /// A short edge of the free boundary merged into one vertex (Chaste's boundary node merge).
 pub mod boundary_merge;
 /// Cell division: a cell split by a plane into two daughters, in both sheets at once.
@@ -37,6 +39,7 @@ pub mod t1;
 pub mod validity;
 
 pub use adjacency::Adjacency;
+pub use boundary_extrusion::{extrude_boundary_cell, BoundaryExtrusion, BoundaryExtrusionRefusal};
 pub use boundary_merge::{merge_boundary_edge, BoundaryMerge, MergeRefusal};
 pub use division::{divide_cell, DivisionOutcome, DivisionPlane, DivisionRefusal};
 pub use division_plane::{

@@ -13,6 +13,11 @@
 //! cells' stable ids (`extruded_cells`), their target volumes (`extruded_volume`, summed) and
 //! the refusals by reason.
 //!
+//! A candidate on the free boundary is refused by default (`free_boundary: "refuse"`); with
+//! `free_boundary: "remove"` it leaves the layer and the boundary retracts around the gap
+//! ([`epivm_core::mesh::extrude_boundary_cell`]: no vertex moves), an event
+//! `extrusion_boundary`, counted in `extruded_cells` and `extruded_volume` like the others.
+//!
 //! State across steps: the set of candidates refused in the last pass (for reporting a refusal
 //! once) and the summary's lists, saved in checkpoints by stable cell id (volume as bits);
 //! nothing random.
@@ -21,7 +26,9 @@ use std::collections::BTreeSet;
 
 use epivm_core::checkpoint::{load_value, save_value};
 use epivm_core::geometry::area;
-use epivm_core::mesh::{extrude_cell, ExtrusionRefusal};
+use epivm_core::mesh::{
+    extrude_boundary_cell, extrude_cell, BoundaryExtrusionRefusal, ExtrusionRefusal,
+};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -39,6 +46,21 @@ pub struct ExtrusionParams {
     basal_area: f64,
     /// A cell whose target volume falls below this leaves the layer (apoptosis).
     target_volume: f64,
+    /// A candidate on the free boundary: "refuse" or "remove" (it leaves, the boundary retracts).
+    #[serde(deserialize_with = "epivm_core::params::named")]
+    free_boundary: BoundaryExtrusion,
+}
+
+/// What `extrusion` does with a candidate on the free boundary.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+// Variants without doc comments: schemars then lists the names as a plain string enum.
+pub enum BoundaryExtrusion {
+    // Refused (an event `extrusion_refused`).
+    #[default]
+    Refuse,
+    // Removed; the boundary retracts around the gap.
+    Remove,
 }
 
 impl Default for ExtrusionParams {
@@ -47,6 +69,7 @@ impl Default for ExtrusionParams {
             apical_area: 0.05,
             basal_area: 0.0,
             target_volume: 0.0,
+            free_boundary: BoundaryExtrusion::Refuse,
         }
     }
 }
@@ -62,12 +85,14 @@ pub struct CellExtrusion {
 }
 
 /// Every refusal reason [`reason`] names (a checkpoint names them).
-const REASONS: [&str; 5] = [
+const REASONS: [&str; 7] = [
     "not_monolayer",
     "no_cell",
     "boundary_cell",
     "triangle_neighbour",
     "malformed",
+    "several_boundary_arcs",
+    "no_neighbour",
 ];
 
 fn reason(refusal: &ExtrusionRefusal) -> &'static str {
@@ -77,6 +102,17 @@ fn reason(refusal: &ExtrusionRefusal) -> &'static str {
         ExtrusionRefusal::BoundaryCell => "boundary_cell",
         ExtrusionRefusal::TooFewSides { .. } => "triangle_neighbour",
         ExtrusionRefusal::Malformed(_) => "malformed",
+    }
+}
+
+fn boundary_reason(refusal: &BoundaryExtrusionRefusal) -> &'static str {
+    match refusal {
+        BoundaryExtrusionRefusal::NotMonolayer => "not_monolayer",
+        BoundaryExtrusionRefusal::NoCell => "no_cell",
+        BoundaryExtrusionRefusal::NotOnBoundary => "malformed",
+        BoundaryExtrusionRefusal::SeveralArcs { .. } => "several_boundary_arcs",
+        BoundaryExtrusionRefusal::NoNeighbour => "no_neighbour",
+        BoundaryExtrusionRefusal::Malformed(_) => "malformed",
     }
 }
 
@@ -145,10 +181,23 @@ impl Modifier for CellExtrusion {
                 .properties
                 .get(TARGET_VOLUME, cell)
                 .unwrap_or(1.0);
-            match extrude_cell(&mut population.mesh, cell) {
-                Ok(extrusion) => {
-                    changed_near.extend(extrusion.neighbours.iter().copied());
-                    for &n in &extrusion.neighbours {
+            let mesh = &mut population.mesh;
+            let result = match extrude_cell(mesh, cell) {
+                Err(ExtrusionRefusal::BoundaryCell)
+                    if self.params.free_boundary == BoundaryExtrusion::Remove =>
+                {
+                    extrude_boundary_cell(mesh, cell)
+                        .map(|e| ("extrusion_boundary", e.neighbours))
+                        .map_err(|r| boundary_reason(&r))
+                }
+                result => result
+                    .map(|e| ("extrusion", e.neighbours))
+                    .map_err(|r| reason(&r)),
+            };
+            match result {
+                Ok((event, neighbours)) => {
+                    changed_near.extend(neighbours.iter().copied());
+                    for &n in &neighbours {
                         let around = &population.mesh.cell(n).expect("live neighbour").faces;
                         for o in around {
                             changed_near.extend(population.mesh.face_cells(o.face));
@@ -158,12 +207,12 @@ impl Modifier for CellExtrusion {
                     self.extruded_volume += volume;
                     changes.topology = true;
                     changes.positions = true;
-                    changes.record("extrusion");
+                    changes.record(event);
                 }
-                Err(refusal) => {
+                Err(reason) => {
                     refused_now.insert(id);
                     if !self.refused_last.contains(&id) {
-                        *self.refusals.entry(reason(&refusal)).or_default() += 1;
+                        *self.refusals.entry(reason).or_default() += 1;
                         changes.record("extrusion_refused");
                     }
                 }
@@ -244,7 +293,7 @@ impl FromParams for CellExtrusion {
     }
 }
 
-epivm_core::register!(Modifier, CellExtrusion, "extrusion", "a cell whose apical/basal area or target volume falls below a threshold leaves the layer (T2-like collapse, neighbours close the gap) between steps; events extrusion and extrusion_refused");
+epivm_core::register!(Modifier, CellExtrusion, "extrusion", "a cell whose apical/basal area or target volume falls below a threshold leaves the layer (T2-like collapse, neighbours close the gap; on the free boundary optionally removed) between steps; events extrusion, extrusion_boundary and extrusion_refused");
 
 #[cfg(test)]
 mod tests {
@@ -327,5 +376,26 @@ mod tests {
 
         let error = build("(apical_area: 0.0)").err().unwrap();
         assert!(error.to_string().contains("apical_area"), "{error}");
+    }
+
+    /// With `free_boundary: "remove"` the constricted corner cell leaves the layer (event
+    /// `extrusion_boundary`, counted among the extruded cells); the default refuses it.
+    #[test]
+    fn a_boundary_cell_below_the_threshold_is_removed_when_asked() {
+        let population = HexPlate::new(4, 4, 1.0).generate(0).unwrap();
+        let index = MeshIndex::build(&population.mesh);
+        let mut x = index.gather_positions(&population.mesh);
+        squeeze(&index, &mut x, 0, 0.1);
+        for (params, event, cells) in [
+            ("(free_boundary: \"remove\")", "extrusion_boundary", 15),
+            ("()", "extrusion_refused", 16),
+        ] {
+            let mut population = population.clone();
+            let mut modifier = build(params).unwrap();
+            let mut context = PopulationContext::new(1, 0.0, &mut population, &index, &x, false);
+            let changes = modifier.update_population(&mut context).unwrap();
+            assert_eq!(changes.events, [event], "{params}");
+            assert_eq!(population.mesh.cell_count(), cells);
+        }
     }
 }
