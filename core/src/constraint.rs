@@ -111,6 +111,11 @@ impl ConstraintRows {
         self.offsets[r + 1]
     }
 
+    /// Every row's gradient entries, row after row (row `r`'s from `row_end(r − 1)`).
+    pub fn entries(&self) -> &[(u32, Vector3<f64>)] {
+        &self.entries
+    }
+
     /// The gradient entries of row `r`.
     pub fn row(&self, r: usize) -> &[(u32, Vector3<f64>)] {
         &self.entries[self.offsets[r]..self.offsets[r + 1]]
@@ -152,6 +157,15 @@ pub trait Constraint: Named + Send + Sync {
 
     /// Appends this constraint's rows (residual and gradient) at the given configuration.
     fn evaluate(&self, config: &Configuration, rows: &mut ConstraintRows);
+
+    /// Appends this constraint's residuals alone (the chord steps of a restoration need no
+    /// gradients): the same values, row for row, as [`Self::evaluate`]'s, up to round-off.
+    /// Default: `evaluate`'s residuals; override when they are much cheaper alone.
+    fn residuals(&self, config: &Configuration, residuals: &mut Vec<f64>) {
+        let mut rows = ConstraintRows::new();
+        self.evaluate(config, &mut rows);
+        residuals.extend_from_slice(&rows.residuals);
+    }
 
     /// Moves the initial positions (after `setup`, before the first restoration) close to the
     /// constraint manifold when Newton steps from the generated geometry would not get there

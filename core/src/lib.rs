@@ -44,6 +44,8 @@ pub mod parallel;
 pub mod params;
 /// Cell populations: mesh plus per-cell properties.
 pub mod population;
+/// Instrumented timers of the system's operations (per-iteration cost breakdown).
+pub mod profile;
 /// Sparse Gram systems for exact projection onto constraints.
 pub mod projection;
 /// One-line plugin registration.
@@ -52,6 +54,7 @@ pub mod register;
 pub mod registry;
 /// Seeded deterministic random numbers.
 pub mod rng;
+mod rows_cache;
 /// Scene files.
 pub mod scene;
 /// The simulation loop.

@@ -16,6 +16,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
 use faer::{Conj, Par, Side};
 use nalgebra::Vector3;
+use rayon::prelude::*;
 
 use crate::constraint::ConstraintRows;
 use crate::error::Diagnosis;
@@ -42,13 +43,22 @@ struct AssemblyPlan {
     value_count: usize,
 }
 
+/// The numeric values of a Cholesky factor L, shared by clones of a [`GramFactor`].
+type FactorValues = Arc<Vec<f64>>;
+
 /// A factorised Gram matrix for one set of rows: the symbolic structure and the values of L.
+#[derive(Clone)]
 pub struct GramFactor {
-    llt: Option<(Arc<SymbolicCholesky<usize>>, Vec<f64>)>,
+    llt: Option<(Arc<SymbolicCholesky<usize>>, FactorValues)>,
     size: usize,
 }
 
 impl GramFactor {
+    /// The order of the factorised matrix (its number of constraint rows).
+    pub fn size(&self) -> usize {
+        self.size
+    }
+
     /// Solves Gλ = rhs in place.
     pub fn solve(&self, rhs: &mut [f64]) {
         if let Some((symbolic, values)) = &self.llt {
@@ -78,7 +88,20 @@ fn singular(e: impl std::fmt::Debug) -> Diagnosis {
     Diagnosis::SingularConstraints(format!("{e:?}"))
 }
 
+/// Above this many (vertex, row) groups the merged coefficients are summed in parallel (each
+/// group by the same sequential code: bitwise the same for any thread count).
+const PARALLEL_GROUPS: usize = 4096;
+
 impl AssemblyPlan {
+    /// Whether `rows` have the row lengths and vertices this plan was built for (no allocation).
+    fn fits(&self, rows: &ConstraintRows) -> bool {
+        let (offsets, vertices) = &self.signature;
+        offsets.len() == rows.len() + 1
+            && (0..rows.len()).all(|r| offsets[r + 1] == rows.row_end(r))
+            && vertices.len() == rows.entries().len()
+            && vertices.iter().zip(rows.entries()).all(|(v, e)| *v == e.0)
+    }
+
     fn new(rows: &ConstraintRows, signature: (Vec<usize>, Vec<u32>)) -> Result<Self, Diagnosis> {
         // Every entry as (vertex, row, entry index), sorted: duplicates of a (vertex, row) merge.
         let mut entries: Vec<(u32, u32, usize)> = Vec::new();
@@ -168,24 +191,28 @@ impl GramSolver {
         if n == 0 {
             return Ok(GramFactor { llt: None, size: 0 });
         }
-        let sig = signature(rows);
-        if self.plan.as_ref().is_none_or(|p| p.signature != sig) {
-            self.plan = Some(AssemblyPlan::new(rows, sig)?);
+        if self.plan.as_ref().is_none_or(|p| !p.fits(rows)) {
+            self.plan = Some(AssemblyPlan::new(rows, signature(rows))?);
         }
         let plan = self.plan.as_ref().expect("set above");
-        let flat: Vec<Vector3<f64>> = (0..n)
-            .flat_map(|r| rows.row(r).iter().map(|e| e.1))
-            .collect();
-        let merged: Vec<Vector3<f64>> = plan
-            .group_offsets
-            .windows(2)
-            .map(|w| {
-                plan.group_entries[w[0]..w[1]]
-                    .iter()
-                    .map(|&e| flat[e])
-                    .sum()
-            })
-            .collect();
+        let entries = rows.entries();
+        // Each group's merged coefficient (one vertex's summed entries in one row), then the
+        // products of groups at a vertex summed into their slots, in the plan's fixed order.
+        let merge = |w: &[usize]| -> Vector3<f64> {
+            plan.group_entries[w[0]..w[1]]
+                .iter()
+                .map(|&e| entries[e].1)
+                .sum()
+        };
+        let merged: Vec<Vector3<f64>> = if plan.group_offsets.len() > PARALLEL_GROUPS {
+            let windows = plan.group_offsets.par_windows(2);
+            windows
+                .with_min_len(PARALLEL_GROUPS / 4)
+                .map(merge)
+                .collect()
+        } else {
+            plan.group_offsets.windows(2).map(merge).collect()
+        };
         let mut values = vec![0.0; plan.value_count];
         for &(a, b, slot) in &plan.products {
             values[slot as usize] += merged[a as usize].dot(&merged[b as usize]);
@@ -206,7 +233,7 @@ impl GramSolver {
             )
             .map_err(singular)?;
         Ok(GramFactor {
-            llt: Some((Arc::clone(symbolic), factor)),
+            llt: Some((Arc::clone(symbolic), Arc::new(factor))),
             size: n,
         })
     }

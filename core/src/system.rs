@@ -3,6 +3,8 @@
 //! Solvers see only this: energy and gradient, projection onto the constraint tangent space and
 //! restoration of the constraints. Nothing a scene did not name is evaluated.
 
+use std::time::Instant;
+
 use nalgebra::Vector3;
 
 use crate::constraint::{Constraint, ConstraintRows};
@@ -10,7 +12,12 @@ use crate::error::{ConfigError, Diagnosis};
 use crate::force::{Configuration, Force};
 use crate::mesh::MeshIndex;
 use crate::population::Population;
+use crate::profile::{AtomicTimer, Profile};
 use crate::projection::{project_onto_tangent, GramSolver, TangentProjector};
+use crate::rows_cache::{RowsCache, Warm};
+
+/// Restoration onto the constraint manifold (`System::restore`).
+mod restore;
 
 type V3 = Vector3<f64>;
 
@@ -45,12 +52,15 @@ pub struct System {
     forces: Vec<Box<dyn Force>>,
     constraints: Vec<Box<dyn Constraint>>,
     gram: GramSolver,
+    /// The constraint rows (and their Gram factor) at the last configuration they were needed.
+    cache: RowsCache,
     /// Number of energy-gradient evaluations so far (the cost measure of solvers).
     pub gradient_evaluations: usize,
+    /// Wall time and calls of each operation so far (instrumented timers; `energy` is kept in
+    /// `energy_timer`, which `&self` can update).
+    profile: Profile,
+    energy_timer: AtomicTimer,
 }
-
-/// Most Newton iterations used to restore the constraints after a step.
-const MAX_RESTORE_ITERATIONS: usize = 25;
 
 impl System {
     /// The system of these forces and constraints on `index` (call `setup` next).
@@ -64,7 +74,10 @@ impl System {
             forces,
             constraints,
             gram: GramSolver::default(),
+            cache: RowsCache::default(),
             gradient_evaluations: 0,
+            profile: Profile::default(),
+            energy_timer: AtomicTimer::default(),
         }
     }
 
@@ -75,10 +88,13 @@ impl System {
     pub fn set_index(&mut self, index: MeshIndex) {
         self.index = index;
         self.gram = GramSolver::default();
+        self.cache.clear();
     }
 
     /// Lets every force and constraint read its parameters and targets.
     pub fn setup(&mut self, population: &Population, positions: &[V3]) -> Result<(), ConfigError> {
+        // New targets change the residuals at any configuration.
+        self.cache.clear();
         for force in &mut self.forces {
             force.setup(population, &self.index)?;
         }
@@ -117,6 +133,7 @@ impl System {
 
     /// Energy and gradient of all forces.
     pub fn evaluate(&mut self, x: &[V3]) -> Evaluation {
+        let clock = Instant::now();
         self.gradient_evaluations += 1;
         let config = self.config(x);
         let mut gradient = vec![V3::zeros(); x.len()];
@@ -127,6 +144,7 @@ impl System {
             energy += e;
             terms.push((force.name().to_owned(), e));
         }
+        self.profile.evaluate.add(clock);
         Evaluation {
             energy,
             terms,
@@ -144,8 +162,19 @@ impl System {
 
     /// Energy alone (line searches).
     pub fn energy(&self, x: &[V3]) -> f64 {
+        let clock = Instant::now();
         let config = self.config(x);
-        self.forces.iter().map(|f| f.energy(&config)).sum()
+        let energy = self.forces.iter().map(|f| f.energy(&config)).sum();
+        self.energy_timer.add(clock);
+        energy
+    }
+
+    /// The wall time and calls of each operation so far.
+    pub fn profile(&self) -> Profile {
+        Profile {
+            energy: self.energy_timer.get(),
+            ..self.profile
+        }
     }
 
     /// All constraint rows at `x`, and for each constraint its row range.
@@ -172,11 +201,20 @@ impl System {
         rows: &ConstraintRows,
         ranges: &[std::ops::Range<usize>],
     ) -> Option<Residual> {
+        self.worst_of_residuals(&rows.residuals, ranges)
+    }
+
+    /// The worst of `residuals` (each constraint's in its range) relative to its tolerance.
+    fn worst_of_residuals(
+        &self,
+        residuals: &[f64],
+        ranges: &[std::ops::Range<usize>],
+    ) -> Option<Residual> {
         let mut worst: Option<(f64, Residual)> = None;
         for (constraint, range) in self.constraints.iter().zip(ranges) {
             let tolerance = constraint.tolerance();
             for r in range.clone() {
-                let residual = rows.residuals[r];
+                let residual = residuals[r];
                 let ratio = if residual.is_finite() {
                     residual.abs() / tolerance
                 } else {
@@ -198,22 +236,62 @@ impl System {
         worst.map(|(_, r)| r)
     }
 
+    /// Makes the cache hold the rows at `x` (evaluating them unless it already does).
+    fn cache_rows(&mut self, x: &[V3]) {
+        if self.cache.holds(x) {
+            return;
+        }
+        let clock = Instant::now();
+        let config = Configuration {
+            index: &self.index,
+            positions: x,
+        };
+        let (rows, ranges) = self.cache.begin(x);
+        for constraint in &self.constraints {
+            let start = rows.len();
+            constraint.evaluate(&config, rows);
+            ranges.push(start..rows.len());
+        }
+        self.cache.validate();
+        self.profile.rows.add(clock);
+    }
+
+    /// Makes the cache hold the rows at `x` and their factorised Gram matrix.
+    fn cache_factor(&mut self, x: &[V3]) -> Result<(), Diagnosis> {
+        self.cache_rows(x);
+        if self.cache.factor.is_none() {
+            let clock = Instant::now();
+            let factor = self.gram.factorize(&self.cache.rows)?;
+            self.cache.warm = Some(Warm {
+                rows: self.cache.rows.clone(),
+                factor: factor.clone(),
+            });
+            self.cache.factor = Some(factor);
+            self.profile.factorize.add(clock);
+        }
+        Ok(())
+    }
+
     /// Projects `field` onto the tangent space of the constraints at `x`.
     pub fn project(&mut self, x: &[V3], field: &mut [V3]) -> Result<(), Diagnosis> {
-        let (rows, _) = self.constraint_rows(x);
-        if rows.is_empty() {
-            return Ok(());
-        }
-        let factor = self.gram.factorize(&rows)?;
-        project_onto_tangent(&rows, &factor, field);
-        Ok(())
+        let clock = Instant::now();
+        let result = self.cache_factor(x).map(|()| {
+            let factor = self.cache.factor.as_ref().expect("cached above");
+            project_onto_tangent(&self.cache.rows, factor, field);
+        });
+        self.profile.project.add(clock);
+        result
     }
 
     /// The tangent-space projector at `x`, for many projections at one configuration.
     pub fn projector(&mut self, x: &[V3]) -> Result<TangentProjector, Diagnosis> {
-        let (rows, _) = self.constraint_rows(x);
-        let factor = self.gram.factorize(&rows)?;
-        Ok(TangentProjector::new(rows, factor))
+        let clock = Instant::now();
+        let result = self.cache_factor(x).map(|()| {
+            let factor = self.cache.factor.clone().expect("cached above");
+            TangentProjector::new(self.cache.rows.clone(), factor)
+        });
+        self.profile.project.add(clock);
+        result
     }
 
     /// The projected force −P∇E at `x` for a gradient already evaluated there.
@@ -266,47 +344,6 @@ impl System {
             }
         }
         None
-    }
-
-    /// Restores every constraint by minimum-norm Newton steps x ← x − Jᵀ G⁻¹ g.
-    /// Returns the worst residual left (within tolerance) or a drift diagnosis.
-    pub fn restore(&mut self, x: &mut [V3], step: usize) -> Result<Option<Residual>, Diagnosis> {
-        let mut converged_once = false;
-        for _ in 0..MAX_RESTORE_ITERATIONS {
-            let (rows, ranges) = self.constraint_rows(x);
-            if rows.is_empty() {
-                return Ok(None);
-            }
-            let worst = self.worst_of(&rows, &ranges).expect("rows are not empty");
-            if !worst.residual.is_finite() {
-                return Err(Diagnosis::NonFinite {
-                    what: "constraint residual",
-                    step,
-                });
-            }
-            // One extra iteration once within tolerance: Newton then sits at round-off level.
-            if worst.residual.abs() <= worst.tolerance {
-                if converged_once || worst.residual.abs() <= 1e-3 * worst.tolerance {
-                    return Ok(Some(worst));
-                }
-                converged_once = true;
-            }
-            let factor = self.gram.factorize(&rows)?;
-            let mut lambda = rows.residuals.clone();
-            factor.solve(&mut lambda);
-            rows.add_transpose(&lambda, -1.0, x);
-        }
-        let worst = self.worst_residual(x).expect("rows are not empty");
-        if worst.residual.abs() <= worst.tolerance {
-            return Ok(Some(worst));
-        }
-        Err(Diagnosis::ConstraintDrift {
-            constraint: worst.constraint,
-            row: worst.row,
-            residual: worst.residual,
-            tolerance: worst.tolerance,
-            step,
-        })
     }
 }
 

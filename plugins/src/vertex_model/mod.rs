@@ -6,6 +6,9 @@ mod constrained_hessian;
 pub mod lumen;
 /// Names of the per-cell properties the model reads.
 pub mod properties;
+/// Tests of the core's restoration, projection cache and residual-only evaluation on this model.
+#[cfg(test)]
+mod restore_tests;
 /// The Hamiltonian E = Σ_cells (Γa·Aa + Γb·Ab + ½ Σ_lateral Γl·Al).
 pub mod surface_tension;
 /// Exact per-cell volume conservation.

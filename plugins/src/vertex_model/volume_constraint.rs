@@ -6,10 +6,14 @@
 
 use epivm_core::geometry::{cell_volume, cell_volume_with_gradient};
 use epivm_core::prelude::*;
+use rayon::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::properties::TARGET_VOLUME;
+
+/// Below this many cells the volumes are summed serially (waking a worker costs more).
+const PARALLEL_CELLS: usize = 256;
 
 /// Exact conservation of each cell's volume at `target_volume` (default 1).
 #[derive(Debug)]
@@ -69,6 +73,20 @@ impl Constraint for VolumeConstraint {
             }
             volume - self.targets[c]
         });
+    }
+
+    /// The volumes alone, cell by cell in parallel (each cell by the same sequential code, in
+    /// cell order: bitwise the same for any thread count).
+    fn residuals(&self, config: &Configuration, residuals: &mut Vec<f64>) {
+        let (index, x) = (config.index, config.positions);
+        let residual = |c: usize| cell_volume(index, x, c) - self.targets[c];
+        let cells = index.cell_count();
+        if cells < PARALLEL_CELLS {
+            residuals.extend((0..cells).map(residual));
+        } else {
+            let chunks = (0..cells).into_par_iter().with_min_len(PARALLEL_CELLS);
+            residuals.par_extend(chunks.map(residual));
+        }
     }
 
     fn tolerance(&self) -> f64 {

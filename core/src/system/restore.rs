@@ -1,0 +1,179 @@
+//! Restoration onto the constraint manifold g(x) = 0 after a step.
+//!
+//! Two phases. A step from a restored state x₀ to x = x₀ + a·d along a tangent direction leaves
+//! a residual of second order in a·d, and the rows (J) and Gram factor (G = J Jᵀ) of the last
+//! factorised state (x₀, or the last rejected trial) describe the manifold near x almost exactly.
+//! Phase 1 therefore takes chord steps x ← x − J₀ᵀ G₀⁻¹ g(x) that need only the residuals g(x)
+//! (the constraints' cheap [`Constraint::residuals`](crate::constraint::Constraint::residuals)),
+//! while each contracts |g| by [`CHORD_CONTRACTION`] or more. Phase 2 is the minimum-norm Newton
+//! iteration x ← x − Jᵀ G⁻¹ g with the rows at x, which also confirms the result with the full
+//! rows at the final state (cached for the projection that follows). Its steps reuse the last
+//! factor too while that contracts |g| fast enough, and factorise G at x otherwise.
+//!
+//! Either way the iteration stops only once every residual is within its tolerance, after one
+//! extra step (or at 1e-3 of the tolerance): the exactness of the constraints is not traded.
+//! Which factor a step uses depends only on the states the run went through, so a run is
+//! deterministic and independent of the thread count.
+
+use std::time::Instant;
+
+use super::{Residual, System, V3};
+use crate::error::Diagnosis;
+use crate::force::Configuration;
+
+/// Most Newton iterations used to restore the constraints after a step.
+const MAX_RESTORE_ITERATIONS: usize = 25;
+
+/// Most residual-only chord steps (phase 1) before the Newton phase takes over.
+const MAX_CHORD_ITERATIONS: usize = 8;
+
+/// Phase 1 starts only below this largest |g|: farther from the manifold the step was large and
+/// the last factor's rows describe it less well.
+const CHORD_START: f64 = 1e-4;
+
+/// The largest ratio |g| after / before a chord step for which the next step may be a chord step
+/// too; a slower one hands over to Newton steps (whose contraction is quadratic).
+const CHORD_CONTRACTION: f64 = 1.0 / 30.0;
+
+/// How a restoration's residual-only phase ended.
+enum Chord {
+    /// Not applicable or stopped early: the Newton phase starts afresh.
+    Handover,
+    /// Converged with its extra step: the Newton phase only confirms with the full rows.
+    Converged,
+}
+
+impl System {
+    /// Restores every constraint (see the module documentation: chord steps with the last
+    /// factor, then minimum-norm Newton steps x ← x − Jᵀ G⁻¹ g).
+    /// Returns the worst residual left (within tolerance) or a drift diagnosis.
+    pub fn restore(&mut self, x: &mut [V3], step: usize) -> Result<Option<Residual>, Diagnosis> {
+        let clock = Instant::now();
+        let result = self
+            .chord_phase(x, step)
+            .and_then(|chord| self.newton_phase(x, step, matches!(chord, Chord::Converged)));
+        self.profile.restore.add(clock);
+        result
+    }
+
+    /// Every constraint's residuals at `x` (no gradients), and each constraint's range.
+    fn residuals_at(&self, x: &[V3]) -> (Vec<f64>, Vec<std::ops::Range<usize>>) {
+        let config = Configuration {
+            index: &self.index,
+            positions: x,
+        };
+        let mut residuals = Vec::with_capacity(self.cache.rows.len());
+        let mut ranges = Vec::with_capacity(self.constraints.len());
+        for constraint in &self.constraints {
+            let start = residuals.len();
+            constraint.residuals(&config, &mut residuals);
+            ranges.push(start..residuals.len());
+        }
+        (residuals, ranges)
+    }
+
+    /// Phase 1: chord steps along the last factorised state's rows, from residuals alone.
+    fn chord_phase(&mut self, x: &mut [V3], step: usize) -> Result<Chord, Diagnosis> {
+        if self.cache.warm.is_none() || self.cache.holds(x) {
+            return Ok(Chord::Handover);
+        }
+        let mut converged_once = false;
+        let mut before: Option<f64> = None;
+        for _ in 0..MAX_CHORD_ITERATIONS {
+            let clock = Instant::now();
+            let (mut g, ranges) = self.residuals_at(x);
+            self.profile.residuals.add(clock);
+            let warm = self.cache.warm.as_ref().expect("checked above");
+            if g.is_empty() || g.len() != warm.rows.len() {
+                return Ok(Chord::Handover);
+            }
+            let worst = self.worst_of_residuals(&g, &ranges).expect("not empty");
+            if !worst.residual.is_finite() {
+                return Err(Diagnosis::NonFinite {
+                    what: "constraint residual",
+                    step,
+                });
+            }
+            if worst.residual.abs() <= worst.tolerance {
+                if converged_once || worst.residual.abs() <= 1e-3 * worst.tolerance {
+                    return Ok(Chord::Converged);
+                }
+                converged_once = true;
+            }
+            let largest = g.iter().fold(0.0, |m: f64, r| m.max(r.abs()));
+            let stalled = match before {
+                None => largest > CHORD_START,
+                Some(b) => largest > CHORD_CONTRACTION * b,
+            };
+            if stalled {
+                return Ok(Chord::Handover);
+            }
+            warm.factor.solve(&mut g);
+            warm.rows.add_transpose(&g, -1.0, x);
+            before = Some(largest);
+        }
+        Ok(Chord::Handover)
+    }
+
+    /// Phase 2: Newton steps with the rows at each iterate (see the module documentation).
+    fn newton_phase(
+        &mut self,
+        x: &mut [V3],
+        step: usize,
+        mut converged_once: bool,
+    ) -> Result<Option<Residual>, Diagnosis> {
+        // The largest |g| before the last chord step (None after an exact Newton step).
+        let mut before_chord: Option<f64> = None;
+        for _ in 0..MAX_RESTORE_ITERATIONS {
+            // The rows at the final x stay cached for the projection that follows.
+            self.cache_rows(x);
+            let (rows, ranges) = (&self.cache.rows, &self.cache.ranges);
+            if rows.is_empty() {
+                return Ok(None);
+            }
+            let worst = self.worst_of(rows, ranges).expect("rows are not empty");
+            if !worst.residual.is_finite() {
+                return Err(Diagnosis::NonFinite {
+                    what: "constraint residual",
+                    step,
+                });
+            }
+            // One extra iteration once within tolerance: Newton then sits at round-off level.
+            if worst.residual.abs() <= worst.tolerance {
+                if converged_once || worst.residual.abs() <= 1e-3 * worst.tolerance {
+                    return Ok(Some(worst));
+                }
+                converged_once = true;
+            }
+            let largest = rows.residuals.iter().fold(0.0, |m: f64, r| m.max(r.abs()));
+            let stalled = before_chord.is_some_and(|b| largest > CHORD_CONTRACTION * b);
+            let warm = self.cache.warm.as_ref();
+            let warm = warm.filter(|w| w.factor.size() == rows.len());
+            let mut lambda = rows.residuals.clone();
+            match warm {
+                Some(warm) if self.cache.factor.is_none() && !stalled => {
+                    warm.factor.solve(&mut lambda);
+                    before_chord = Some(largest);
+                }
+                _ => {
+                    self.cache_factor(x)?;
+                    let factor = self.cache.factor.as_ref().expect("cached above");
+                    factor.solve(&mut lambda);
+                    before_chord = None;
+                }
+            }
+            self.cache.rows.add_transpose(&lambda, -1.0, x);
+        }
+        let worst = self.worst_residual(x).expect("rows are not empty");
+        if worst.residual.abs() <= worst.tolerance {
+            return Ok(Some(worst));
+        }
+        Err(Diagnosis::ConstraintDrift {
+            constraint: worst.constraint,
+            row: worst.row,
+            residual: worst.residual,
+            tolerance: worst.tolerance,
+            step,
+        })
+    }
+}
