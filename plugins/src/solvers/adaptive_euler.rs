@@ -22,7 +22,9 @@ use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::{require_below, Measured};
-use super::step_check::{reject_energy_rise, restore_and_check, shrink_until_accepted, Rejection};
+use super::step_check::{
+    reject_energy_rise, restored_measurement, shrink_until_accepted, Rejection,
+};
 
 type V3 = Vector3<f64>;
 
@@ -153,8 +155,7 @@ impl Solver for AdaptiveEuler {
                 .zip(&current.force)
                 .map(|(x, f)| x + f * dt)
                 .collect();
-            restore_and_check(system, &mut trial, current.inverted, step)?;
-            let next = Measured::at(system, &trial, step)?;
+            let next = restored_measurement(system, &mut trial, current.inverted, step)?;
             reject_energy_rise(current.energy, next.energy, p.energy_rise_tolerance, step)?;
             let scale = dt * max_norm(&current.force);
             let local = local_error(dt, &current.force, &next.force);

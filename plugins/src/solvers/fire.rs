@@ -18,7 +18,7 @@ use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::{axpy, dot, require_below, Measured};
-use super::step_check::{restore_and_check, shrink_until_accepted};
+use super::step_check::{restored_measurement, shrink_until_accepted};
 
 type V3 = Vector3<f64>;
 
@@ -252,8 +252,7 @@ impl Solver for Fire {
             }
             let mut trial = start.clone();
             axpy(&mut trial, dt, &v);
-            restore_and_check(system, &mut trial, current.inverted, step)?;
-            let next = Measured::at(system, &trial, step)?;
+            let next = restored_measurement(system, &mut trial, current.inverted, step)?;
             system.project(&trial, &mut v)?;
             Ok((trial, next, v))
         });

@@ -7,7 +7,8 @@
 //! is not a descent direction clears the memory and falls back to d = −γg. A backtracking
 //! Armijo search follows the retraction of x + a·d onto the manifold: every trial point is
 //! restored and checked (finite, restored, no new inverted face) and needs
-//! E ≤ E₀ + c₁·a·gᵀd + `energy_noise`·max(|E₀|, 1); trial points cost an energy, not a gradient.
+//! E ≤ E₀ + c₁·a·gᵀd + `energy_noise`·max(|E₀|, 1); a trial point's energy is evaluated with its
+//! gradient, which an accepted trial (most are: the unit step near convergence) then reuses.
 //! The first trial is a = 1, shortened so no vertex moves more than `max_step`. A failed search
 //! clears the memory and retries along −γg; failing that too stops the run.
 
@@ -19,7 +20,7 @@ use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::{axpy, difference, dot, require_below, Measured};
-use super::step_check::restored_energy;
+use super::step_check::restore_and_check;
 
 type V3 = Vector3<f64>;
 
@@ -154,16 +155,26 @@ impl Lbfgs {
         for _ in 0..p.max_backtracks {
             let mut trial = x.to_vec();
             axpy(&mut trial, a, d);
+            // The trial's energy comes with its gradient: most trials are accepted (the unit
+            // step near convergence), and an accepted one then costs no second evaluation.
             let outcome =
-                restored_energy(system, &mut trial, current.inverted, step).and_then(|e| {
+                restore_and_check(system, &mut trial, current.inverted, step).and_then(|()| {
+                    let eval = system.evaluate(&trial);
+                    let e = eval.energy;
+                    if !e.is_finite() {
+                        return Err(Diagnosis::NonFinite {
+                            what: "energy",
+                            step,
+                        });
+                    }
                     if e > current.energy + p.armijo * a * slope + allowed_noise {
-                        Err(Diagnosis::EnergyRose {
+                        return Err(Diagnosis::EnergyRose {
                             rise: e - current.energy,
                             step,
-                        })
-                    } else {
-                        Measured::at(system, &trial, step)
+                        });
                     }
+                    let known = (!current.inverted).then_some(false);
+                    Measured::from_evaluation(system, &trial, eval, known, step)
                 });
             match outcome {
                 Ok(next) => return Ok(Accepted { x: trial, next, a }),

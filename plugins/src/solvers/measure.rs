@@ -22,6 +22,19 @@ impl Measured {
     /// One gradient evaluation and projection at `x`; non-finite values are a diagnosis.
     pub fn at(system: &mut System, x: &[V3], step: usize) -> Result<Self, Diagnosis> {
         let eval = system.evaluate(x);
+        Self::from_evaluation(system, x, eval, None, step)
+    }
+
+    /// The measurement at `x` from an evaluation already made there: projects its gradient.
+    /// `inverted` is whether `x` has an inverted face, when the caller already checked
+    /// (`None`: check here).
+    pub fn from_evaluation(
+        system: &mut System,
+        x: &[V3],
+        eval: Evaluation,
+        inverted: Option<bool>,
+        step: usize,
+    ) -> Result<Self, Diagnosis> {
         let force = system.projected_force(x, &eval.gradient)?;
         if !eval.energy.is_finite() || !force.iter().all(|f| f.iter().all(|c| c.is_finite())) {
             return Err(Diagnosis::NonFinite {
@@ -29,11 +42,12 @@ impl Measured {
                 step,
             });
         }
+        let inverted = inverted.unwrap_or_else(|| first_inverted_face(&system.index, x).is_some());
         Ok(Self {
             energy: eval.energy,
             terms: eval.terms,
             force,
-            inverted: first_inverted_face(&system.index, x).is_some(),
+            inverted,
         })
     }
 

@@ -15,7 +15,7 @@ use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::measure::Measured;
-use super::step_check::{reject_energy_rise, restore_and_check, shrink_until_accepted};
+use super::step_check::{reject_energy_rise, restored_measurement, shrink_until_accepted};
 
 /// Parameters of `overdamped_euler`.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -155,8 +155,7 @@ impl Solver for OverdampedEuler {
                 .zip(&current.force)
                 .map(|(x, f)| x + f * dt)
                 .collect();
-            restore_and_check(system, &mut trial, current.inverted, step)?;
-            let next = Measured::at(system, &trial, step)?;
+            let next = restored_measurement(system, &mut trial, current.inverted, step)?;
             reject_energy_rise(current.energy, next.energy, tolerance, step)?;
             Ok((trial, next))
         });

@@ -3,6 +3,8 @@
 use epivm_core::geometry::quality::first_inverted_face;
 use epivm_core::prelude::*;
 
+use super::measure::Measured;
+
 /// Restores the constraints on `trial` and checks it; `Err` says why it must be rejected.
 pub fn restore_and_check(
     system: &mut System,
@@ -29,6 +31,22 @@ pub fn restore_and_check(
         }
     }
     Ok(())
+}
+
+/// Restores and checks `trial` (see [`restore_and_check`]) and measures it there: one gradient
+/// evaluation and projection, which reuses the constraint rows the restoration ended with.
+/// The inversion check of the restoration is not repeated.
+pub fn restored_measurement(
+    system: &mut System,
+    trial: &mut [Vector3<f64>],
+    previous_had_inversion: bool,
+    step: usize,
+) -> Result<Measured, Diagnosis> {
+    restore_and_check(system, trial, previous_had_inversion, step)?;
+    let eval = system.evaluate(trial);
+    // A check that passed found no inverted face; after an inverted state it was skipped.
+    let inverted = (!previous_had_inversion).then_some(false);
+    Measured::from_evaluation(system, trial, eval, inverted, step)
 }
 
 /// Restores and checks `trial` (see [`restore_and_check`]) and returns its energy, which must
@@ -168,5 +186,62 @@ mod tests {
         // Below |E| = 1 the allowance is absolute.
         assert!(reject_energy_rise(0.0, 0.9e-10, 1e-10, 1).is_ok());
         assert!(reject_energy_rise(0.0, 1.1e-10, 1e-10, 1).is_err());
+    }
+
+    /// Every inverted (cell, face), by the definition (outward area pointing back towards the
+    /// cell's vertex mean), scanned serially in cell order.
+    fn inverted_faces(index: &MeshIndex, x: &[Vector3<f64>]) -> Vec<(usize, usize)> {
+        use epivm_core::geometry::{cell_vertex_mean, centroid, vector_area};
+        let mut found = Vec::new();
+        let mut points = Vec::new();
+        for c in 0..index.cell_count() {
+            let centre = cell_vertex_mean(index, x, c);
+            for (f, reversed) in index.cell_faces(c) {
+                index.face_points(f, x, &mut points);
+                let s = vector_area(&points);
+                let outward = if reversed { -s } else { s };
+                if (centroid(&points) - centre).dot(&outward) <= 0.0 {
+                    found.push((c, f));
+                }
+            }
+        }
+        found
+    }
+
+    /// The parallel scan finds the first inverted face in cell order for any thread count: on a
+    /// 400-cell plate (above the parallel threshold), with folds in an early and a late chunk.
+    #[test]
+    fn the_first_inverted_face_is_the_same_for_any_thread_count() {
+        use crate::generators::hex_plate::HexPlate;
+        use epivm_core::geometry::quality::first_inverted_face;
+        let population = HexPlate::new(20, 20, 1.0).generate(0).unwrap();
+        let index = MeshIndex::build(&population.mesh);
+        let mut x = index.gather_positions(&population.mesh);
+        assert_eq!(first_inverted_face(&index, &x), None);
+        for cell in [330, 90] {
+            // Fold the cell's first face: translate it through the cell by 3 (centroid − mean);
+            // its area vector is kept and its centroid ends up behind the new vertex mean.
+            let (f, _) = index.cell_faces(cell).next().unwrap();
+            let centre = epivm_core::geometry::cell_vertex_mean(&index, &x, cell);
+            let mut points = Vec::new();
+            index.face_points(f, &x, &mut points);
+            let shift = (epivm_core::geometry::centroid(&points) - centre) * 3.0;
+            for &v in index.face_vertices(f) {
+                x[v as usize] -= shift;
+            }
+            let expected = inverted_faces(&index, &x)[0];
+            for threads in [1, 2, 3] {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let found = pool.install(|| first_inverted_face(&index, &x));
+                assert_eq!(
+                    found,
+                    Some(expected),
+                    "{threads} threads, fold in cell {cell}"
+                );
+            }
+        }
     }
 }
