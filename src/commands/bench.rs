@@ -39,18 +39,32 @@ pub struct BenchOptions {
     /// relax: cap on each run's wall time (Euler's runs are the ones that hit it).
     #[arg(long, default_value_t = 600.0)]
     pub max_seconds: f64,
-    /// relax: also compare Euler and L-BFGS on the (23,0) shell (to max force 1e-7).
+    /// relax: also compare Euler, L-BFGS and Newton on the (23,0) shell (to max force 1e-4, 1e-6, 1e-7).
     #[arg(long)]
     pub large: bool,
-    /// relax: also time L-BFGS to 1e-6 on (5,0), (8,0), (12,0), (16,0), (23,0).
+    /// relax: also time L-BFGS (and Newton) to 1e-6 and 1e-7 on (5,0), (8,0), (12,0), (16,0), (23,0).
     #[arg(long)]
     pub scaling: bool,
     /// relax: redraw relax.png from the folder's relax.csv (no benchmark run).
     #[arg(long)]
     pub plot_only: bool,
+    /// relax: only these solvers besides the L-BFGS reference (comma-separated; default all).
+    #[arg(long, value_delimiter = ',')]
+    pub solvers: Vec<String>,
+    /// relax: leave out the (27,31) plate.
+    #[arg(long)]
+    pub no_plate: bool,
+    /// relax: also the (32,0) shell (10 242 cells) in --large and --scaling.
+    #[arg(long)]
+    pub huge: bool,
 }
 
 impl BenchOptions {
+    /// Whether `bench relax` runs `solver` (`--solvers`, empty: every one).
+    pub fn runs_solver(&self, solver: &str) -> bool {
+        self.solvers.is_empty() || self.solvers.iter().any(|s| s == solver)
+    }
+
     /// The output folder: `--out`, else `docs/bench` for a measurement and
     /// `output/bench_quick` for a `--quick` smoke test.
     pub fn out(&self) -> PathBuf {
@@ -138,6 +152,9 @@ mod tests {
             large: false,
             scaling: false,
             plot_only: false,
+            solvers: Vec::new(),
+            no_plate: false,
+            huge: false,
         };
         assert_eq!(options(false, None).out(), PathBuf::from("docs/bench"));
         assert_eq!(

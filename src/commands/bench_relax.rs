@@ -5,7 +5,7 @@
 //! is not timed), gradient evaluations, energy and asphericity. The reference is L-BFGS relaxed to
 //! 1e-10 (its own checkpoints are the `lbfgs` rows). Runs are capped (`--max-seconds`) and the rows
 //! they did not reach say "not converged". `--large` adds the (23,0) time-to-1e-7 comparison,
-//! `--scaling` L-BFGS to 1e-6 on (5,0) … (23,0).
+//! `--scaling` L-BFGS to 1e-6 on (5,0) … (23,0) (see [`super::bench_relax_sizes`]; `--huge` adds (32,0)).
 
 use std::process::ExitCode;
 use std::time::Instant;
@@ -16,12 +16,13 @@ use epivm_core::prelude::*;
 use epivm_core::registry;
 use epivm_plugins::modifiers::shell_observables::shell_shape;
 
-use super::bench::{build, log_slope, shell_scene, write_csv, BenchOptions};
+use super::bench::{build, shell_scene, write_csv, BenchOptions};
+use super::bench_relax_profile::{kernel_seconds, Profiled};
 
 /// Force targets of the table; 1e-7 is the speed-up comparison.
 const TARGETS: [f64; 4] = [1e-4, 1e-6, 1e-7, 1e-8];
 const REFERENCE: f64 = 1e-10;
-const SOLVERS: [(&str, &str); 5] = [
+pub(super) const SOLVERS: [(&str, &str); 5] = [
     (
         "overdamped_euler",
         "(name: \"overdamped_euler\", params: (dt: 0.1))",
@@ -35,22 +36,24 @@ const SOLVERS: [(&str, &str); 5] = [
 
 /// The first state below one force target.
 #[derive(Clone, Debug)]
-struct Checkpoint {
-    force: f64,
-    steps: usize,
-    gradients: usize,
-    wall: f64,
+pub(super) struct Checkpoint {
+    pub(super) force: f64,
+    pub(super) steps: usize,
+    pub(super) gradients: usize,
+    pub(super) wall: f64,
     energy: f64,
     asphericity: f64,
 }
 
 /// One capped relaxation: a checkpoint per target reached, and how it ended.
-struct Run {
-    solver: &'static str,
-    cells: usize,
-    reached: Vec<Option<Checkpoint>>,
-    last: Checkpoint,
-    ended: String,
+pub(super) struct Run {
+    pub(super) solver: &'static str,
+    pub(super) cells: usize,
+    pub(super) reached: Vec<Option<Checkpoint>>,
+    pub(super) last: Checkpoint,
+    pub(super) ended: String,
+    /// The system's timers over the run's steps.
+    profile: epivm_core::profile::Profile,
 }
 
 fn plate_scene(nx: i64, ny: i64, solver: &str) -> String {
@@ -62,7 +65,7 @@ fn plate_scene(nx: i64, ny: i64, solver: &str) -> String {
     )
 }
 
-fn relax_one(
+pub(super) fn relax_one(
     text: &str,
     solver: &'static str,
     targets: &[f64],
@@ -90,6 +93,7 @@ fn relax_one(
         }
     };
     let mut reached = vec![None; targets.len()];
+    let timers = system.profile();
     let (mut wall, started) = (0.0, Instant::now());
     let mut report = method.initialize(&mut system, &mut state)?;
     wall += started.elapsed().as_secs_f64();
@@ -117,12 +121,14 @@ fn relax_one(
     };
     let last = measure(&system, &state, &report, wall);
     let cells = system.index.cell_count();
+    let profile = system.profile().since(&timers);
     Ok(Run {
         solver,
         cells,
         reached,
         last,
         ended,
+        profile,
     })
 }
 
@@ -137,6 +143,7 @@ fn compare(
     shell: bool,
     options: &BenchOptions,
     csv: &mut Vec<String>,
+    profile_csv: &mut Vec<String>,
 ) -> Result<(), EpivmError> {
     let mut with_reference = TARGETS.to_vec();
     with_reference.push(REFERENCE);
@@ -147,7 +154,8 @@ fn compare(
         reference.force, reference.energy, reference.asphericity, lbfgs.ended
     );
     let mut runs = Vec::new();
-    for (name, spec) in SOLVERS.iter().filter(|(name, _)| *name != "lbfgs") {
+    let others = SOLVERS.iter().filter(|(name, _)| *name != "lbfgs");
+    for (name, spec) in others.filter(|(name, _)| options.runs_solver(name)) {
         runs.push(relax_one(
             &scene(spec),
             name,
@@ -184,21 +192,39 @@ fn compare(
         }
     }
     ratio(problem, &runs, 2);
+    let kernel = kernel_seconds(&scene(SOLVERS[3].1), if options.quick { 0.05 } else { 0.5 })?;
+    let profiled: Vec<Profiled> = runs.iter().map(Run::profiled).collect();
+    super::bench_relax_profile::print(problem, kernel, &profiled, profile_csv);
     Ok(())
+}
+
+impl Run {
+    /// What the per-iteration breakdown needs of this run.
+    pub(super) fn profiled(&self) -> Profiled<'_> {
+        Profiled {
+            solver: self.solver,
+            steps: self.last.steps,
+            wall: self.last.wall,
+            profile: self.profile,
+        }
+    }
 }
 
 /// Prints Euler's time to `TARGETS[k]` over the fastest other solver's (a lower bound when capped).
 fn ratio(problem: &str, runs: &[Run], k: usize) {
-    let fastest = runs[1..]
-        .iter()
+    let Some(euler) = runs.iter().find(|r| r.solver == "overdamped_euler") else {
+        return;
+    };
+    let others = runs.iter().filter(|r| r.solver != "overdamped_euler");
+    let fastest = others
         .filter_map(|r| r.reached[k].as_ref().map(|c| (c.wall, r.solver)))
         .min_by(|a, b| a.0.total_cmp(&b.0));
     let Some((best, name)) = fastest else {
         return println!("{problem}: no solver reached {:.0e}", TARGETS[k]);
     };
-    let (euler, bound) = match &runs[0].reached[k] {
+    let (euler, bound) = match &euler.reached[k] {
         Some(c) => (c.wall, ""),
-        None => (runs[0].last.wall, " (at least: Euler was capped)"),
+        None => (euler.last.wall, " (at least: Euler was capped)"),
     };
     println!(
         "{problem}: time to {:.0e}: overdamped_euler {euler:.2} s / {name} {best:.3} s = {:.0}×{bound}",
@@ -218,6 +244,7 @@ pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
         return Ok(ExitCode::SUCCESS);
     }
     let mut csv = vec!["problem,cells,solver,target_force,converged,reached_force,steps,gradient_evaluations,wall_seconds,energy,relative_energy_error,asphericity,asphericity_error,note".to_owned()];
+    let mut profile_csv = vec![super::bench_relax_profile::HEADER.to_owned()];
     let load = super::bench::load_average();
     let (shell, (nx, ny)) = if options.quick {
         (5, (10, 10))
@@ -231,76 +258,26 @@ pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
         true,
         options,
         &mut csv,
+        &mut profile_csv,
     )?;
     let name = format!("plate_{nx}_{ny}");
-    compare(&name, &|s| plate_scene(nx, ny, s), false, options, &mut csv)?;
+    let plate = |s: &str| plate_scene(nx, ny, s);
+    if !options.no_plate {
+        compare(&name, &plate, false, options, &mut csv, &mut profile_csv)?;
+    }
     if options.large {
-        let targets = [1e-7];
-        let mut runs = Vec::new();
-        for (name, spec) in [SOLVERS[0], SOLVERS[3]] {
-            let text = shell_scene(23, 1.0, spec);
-            runs.push(relax_one(&text, name, &targets, true, options.max_seconds)?);
-        }
-        ratio_at(&runs);
+        super::bench_relax_sizes::large(options, &mut profile_csv)?;
     }
     if options.scaling {
-        let mut points = Vec::new();
-        let mut lines = vec![
-            "shell,cells,solver,target_force,converged,steps,gradient_evaluations,wall_seconds"
-                .to_owned(),
-        ];
-        for h in [5, 8, 12, 16, 23] {
-            let run = relax_one(
-                &shell_scene(h, 1.0, SOLVERS[3].1),
-                "lbfgs",
-                &[1e-6],
-                true,
-                1e9,
-            )?;
-            let c = run.reached[0].clone().unwrap_or(run.last.clone());
-            println!(
-                "({h},0) {} cells: lbfgs to 1e-6 in {} steps, {:.2} s",
-                run.cells, c.steps, c.wall
-            );
-            let done = run.reached[0].is_some();
-            lines.push(format!(
-                "\"({h},0)\",{},lbfgs,1e-6,{done},{},{},{:.4}",
-                run.cells, c.steps, c.gradients, c.wall
-            ));
-            points.push((run.cells as f64, c.wall));
-        }
-        println!(
-            "lbfgs relaxation to 1e-6: wall time grows like cells^{:.2}",
-            log_slope(&points)
-        );
-        write_csv(&options.out(), "relax_scaling.csv", &lines)?;
+        super::bench_relax_sizes::scaling(options)?;
     }
     let after = super::bench::load_average();
     println!("load average before/after: {load:.2} / {after:.2}");
+    write_csv(&options.out(), "relax_profile.csv", &profile_csv)?;
     let path = write_csv(&options.out(), "relax.csv", &csv)?;
     // The PNG is drawn from the CSV just written: `--plot-only` redraws it the same way.
     let png = options.out().join("relax.png");
     super::bench_relax_plot::plot(&path, &png)?;
     println!("-> {}, {}", path.display(), png.display());
     Ok(ExitCode::SUCCESS)
-}
-
-fn ratio_at(runs: &[Run]) {
-    let wall = |r: &Run| r.reached[0].as_ref().map_or(r.last.wall, |c| c.wall);
-    let capped = if runs[0].reached[0].is_none() {
-        " (at least: Euler was capped)"
-    } else {
-        ""
-    };
-    let (euler, lbfgs) = (&runs[0], &runs[1]);
-    println!(
-        "shell_23_0: time to 1e-7: overdamped_euler {:.1} s ({}, {} steps, max force {:.2e}) / lbfgs {:.2} s ({}) = {:.0}×{capped}",
-        wall(euler),
-        euler.ended,
-        euler.last.steps,
-        euler.last.force,
-        wall(lbfgs),
-        lbfgs.ended,
-        wall(euler) / wall(lbfgs)
-    );
 }

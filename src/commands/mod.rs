@@ -10,6 +10,10 @@ pub mod bench_reindex;
 pub mod bench_relax;
 /// relax.png drawn from relax.csv.
 pub mod bench_relax_plot;
+/// The per-iteration breakdown of `bench relax` (kernel / projection / restore / line search).
+pub mod bench_relax_profile;
+/// `bench relax --large / --scaling / --huge`: the large shells and the growth exponent.
+pub mod bench_relax_sizes;
 /// `epivm check`: validate a scene without running it.
 pub mod check;
 /// `epivm plugins`: the registered plugins and their parameters.
