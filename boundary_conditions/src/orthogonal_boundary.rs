@@ -19,6 +19,8 @@ use serde::Deserialize;
 
 type V3 = Vector3<f64>;
 
+mod hessian;
+
 /// One constrained lateral edge: apical vertex, basal vertex, and the apical/basal faces of its
 /// cells with the sign that turns the face's stored normal into the apico-basal direction.
 #[derive(Debug, Clone)]
@@ -165,6 +167,18 @@ impl Constraint for OrthogonalBoundary {
                 rows.push(residual, gradient);
             }
         }
+    }
+
+    /// By central differences of the exact row gradients over each edge's vertices (see
+    /// `orthogonal_boundary/hessian.rs`).
+    fn add_hessian(
+        &self,
+        config: &Configuration,
+        weights: &[f64],
+        hessian: &mut SparseHessian,
+    ) -> bool {
+        self.add_row_hessians(config, weights, hessian);
+        true
     }
 
     fn tolerance(&self) -> f64 {

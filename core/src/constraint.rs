@@ -8,6 +8,7 @@ use crate::force::Configuration;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
 use crate::register::Named;
+use crate::sparse_hessian::SparseHessian;
 
 /// Residuals and sparse gradients of a set of scalar constraints, one row each.
 #[derive(Clone, Debug, Default)]
@@ -157,6 +158,19 @@ pub trait Constraint: Named + Send + Sync {
     /// constraint manifold when Newton steps from the generated geometry would not get there
     /// well, e.g. a flat plate that must lie on a sphere. Default: leaves them alone.
     fn initial_positions(&self, _index: &MeshIndex, _positions: &mut [Vector3<f64>]) {}
+
+    /// Adds Σ_r weights[r]·∇²g_r at `config` to `hessian`, over this constraint's rows in the
+    /// order [`Self::evaluate`] appends them (`weights.len()` of them), and returns true; the
+    /// default returns false (no Hessian: solvers that need one refuse the scene, naming this
+    /// constraint). ∇²g_r is that of the function whose gradient `evaluate` reports as the row.
+    fn add_hessian(
+        &self,
+        _config: &Configuration,
+        _weights: &[f64],
+        _hessian: &mut SparseHessian,
+    ) -> bool {
+        false
+    }
 
     /// Largest |residual| accepted after a correction.
     fn tolerance(&self) -> f64 {

@@ -7,6 +7,7 @@ use crate::error::ConfigError;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
 use crate::register::Named;
+use crate::sparse_hessian::SparseHessian;
 
 /// The geometry a force or constraint is evaluated on.
 #[derive(Clone, Copy)]
@@ -33,6 +34,18 @@ pub trait Force: Named + Send + Sync {
     fn energy(&self, config: &Configuration) -> f64 {
         let mut scratch = vec![Vector3::zeros(); config.positions.len()];
         self.energy_and_gradient(config, &mut scratch)
+    }
+
+    /// Adds `scale`·∇²E at `config` to `hessian` and returns true; the default returns false
+    /// (no analytic Hessian: solvers that need an assembled Hessian refuse the scene, naming
+    /// this force). Implementations add the same blocks in the same order for a given topology.
+    fn add_hessian(
+        &self,
+        _config: &Configuration,
+        _scale: f64,
+        _hessian: &mut SparseHessian,
+    ) -> bool {
+        false
     }
 
     /// `summary.json` entries at the final state (besides its `energy_terms` entry). Default:

@@ -28,6 +28,8 @@ pub mod generator;
 pub mod geometry;
 /// The constrained Hessian as a matrix-free operator (finite differences of exact gradients).
 pub mod hessian;
+/// The Newton (KKT) system with an assembled Hessian, by sparse LDLᵀ.
+pub mod kkt;
 /// Lowest eigenpairs by Lanczos iteration with full reorthogonalisation.
 pub mod lanczos;
 /// The run lifecycle: population changes between steps, re-indexing, re-set-up, solver reset.
@@ -58,6 +60,8 @@ pub mod scene;
 pub mod simulation;
 /// The solver trait.
 pub mod solver;
+/// Assembled sparse Hessians over vertex positions (3 × 3 blocks).
+pub mod sparse_hessian;
 /// Stability of equilibria: lowest eigenvalues of the constrained Hessian.
 pub mod stability;
 /// The paper's stopping rule: the largest face-area change over a window.
@@ -96,6 +100,7 @@ pub mod prelude {
     pub use crate::register::{FromParams, Named, NoParams};
     pub use crate::registry::Plugin;
     pub use crate::solver::{Solver, SolverState, StepReport};
+    pub use crate::sparse_hessian::SparseHessian;
     pub use crate::summary::Summary;
     pub use crate::system::{max_norm, Evaluation, System};
     pub use crate::writer::{Frame, Writer};

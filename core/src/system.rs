@@ -14,6 +14,8 @@ use crate::projection::{project_onto_tangent, GramSolver, TangentProjector};
 
 type V3 = Vector3<f64>;
 
+mod lagrangian_hessian;
+
 /// Energy, its split by force, and the total gradient at one configuration.
 #[derive(Clone, Debug)]
 pub struct Evaluation {

@@ -45,6 +45,13 @@ pub struct BenchOptions {
     /// relax: also time L-BFGS to 1e-6 on (5,0), (8,0), (12,0), (16,0), (23,0).
     #[arg(long)]
     pub scaling: bool,
+    /// relax: only the second-order comparison (sparse_newton, newton, lbfgs on the (27,31)
+    /// plate, (12,0) and (23,0); medians of --repeats runs; second_order.csv).
+    #[arg(long)]
+    pub second_order: bool,
+    /// relax --second-order: runs per solver and problem (the medians' sample).
+    #[arg(long, default_value_t = 3)]
+    pub repeats: usize,
     /// relax: redraw relax.png from the folder's relax.csv (no benchmark run).
     #[arg(long)]
     pub plot_only: bool,
@@ -137,6 +144,8 @@ mod tests {
             max_seconds: 600.0,
             large: false,
             scaling: false,
+            second_order: false,
+            repeats: 3,
             plot_only: false,
         };
         assert_eq!(options(false, None).out(), PathBuf::from("docs/bench"));

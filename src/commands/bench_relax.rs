@@ -21,7 +21,7 @@ use super::bench::{build, log_slope, shell_scene, write_csv, BenchOptions};
 /// Force targets of the table; 1e-7 is the issue's speed-up comparison.
 const TARGETS: [f64; 4] = [1e-4, 1e-6, 1e-7, 1e-8];
 const REFERENCE: f64 = 1e-10;
-const SOLVERS: [(&str, &str); 5] = [
+const SOLVERS: [(&str, &str); 6] = [
     (
         "overdamped_euler",
         "(name: \"overdamped_euler\", params: (dt: 0.1))",
@@ -31,29 +31,30 @@ const SOLVERS: [(&str, &str); 5] = [
     ("lbfgs", "(name: \"lbfgs\")"),
     // No eigen-analysis at the end: the table times the relaxation only.
     ("newton", "(name: \"newton\", params: (modes: 0))"),
+    ("sparse_newton", "(name: \"sparse_newton\")"),
 ];
 
 /// The first state below one force target.
 #[derive(Clone, Debug)]
-struct Checkpoint {
+pub(super) struct Checkpoint {
     force: f64,
-    steps: usize,
-    gradients: usize,
-    wall: f64,
-    energy: f64,
+    pub(super) steps: usize,
+    pub(super) gradients: usize,
+    pub(super) wall: f64,
+    pub(super) energy: f64,
     asphericity: f64,
 }
 
 /// One capped relaxation: a checkpoint per target reached, and how it ended.
-struct Run {
-    solver: &'static str,
-    cells: usize,
-    reached: Vec<Option<Checkpoint>>,
-    last: Checkpoint,
-    ended: String,
+pub(super) struct Run {
+    pub(super) solver: &'static str,
+    pub(super) cells: usize,
+    pub(super) reached: Vec<Option<Checkpoint>>,
+    pub(super) last: Checkpoint,
+    pub(super) ended: String,
 }
 
-fn plate_scene(nx: i64, ny: i64, solver: &str) -> String {
+pub(super) fn plate_scene(nx: i64, ny: i64, solver: &str) -> String {
     format!(
         r#"Scene(name: "plate_{nx}_{ny}", seed: 1,
     generator: (name: "hex_plate", params: (nx: {nx}, ny: {ny}, noise: 0.02)),
@@ -62,7 +63,7 @@ fn plate_scene(nx: i64, ny: i64, solver: &str) -> String {
     )
 }
 
-fn relax_one(
+pub(super) fn relax_one(
     text: &str,
     solver: &'static str,
     targets: &[f64],
@@ -208,6 +209,10 @@ fn ratio(problem: &str, runs: &[Run], k: usize) {
 }
 
 pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
+    if options.second_order {
+        super::bench_second_order::second_order(options)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     if options.plot_only {
         let (csv, png) = (
             options.out().join("relax.csv"),

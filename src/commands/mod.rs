@@ -10,6 +10,7 @@ pub mod bench_reindex;
 pub mod bench_relax;
 /// relax.png drawn from relax.csv.
 pub mod bench_relax_plot;
+pub mod bench_second_order;
 /// `epivm check`: validate a scene without running it.
 pub mod check;
 /// `epivm plugins`: the registered plugins and their parameters.

@@ -4,6 +4,8 @@
 pub mod enclosed;
 /// Face kernels: centroid, vector area, area, unit normal and their gradients.
 pub mod face;
+/// Second derivatives of the face kernels (area and volume term), for assembled Hessians.
+pub mod face_hessian;
 /// Inverted-face detection.
 pub mod quality;
 /// Apical and basal areas, centroids and cell heights.

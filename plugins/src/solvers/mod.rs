@@ -12,6 +12,10 @@ pub mod measure;
 pub mod newton;
 /// Forward Euler on dx/dt = projected force (the paper's method), with step rejection.
 pub mod overdamped_euler;
+/// Newton with an assembled analytic Hessian and a sparse LDLᵀ of the KKT system.
+pub mod sparse_newton;
+#[cfg(test)]
+mod sparse_newton_tests;
 /// Steihaug–Toint truncated CG for the trust-region subproblem.
 pub mod steihaug;
 /// Checks shared by solvers (is a trial state acceptable?) and their step-rejection loop.

@@ -34,7 +34,7 @@ pub struct Relaxed {
 /// The force tolerance the tests relax to.
 pub const MAX_FORCE: f64 = 1e-8;
 
-fn build(scene: Scene) -> (System, Vec<Vector3<f64>>) {
+pub fn build(scene: Scene) -> (System, Vec<Vector3<f64>>) {
     let population = match scene {
         Scene::Plate => HexPlate {
             noise: 0.1,

@@ -5,6 +5,7 @@
 //! boundary keeps ½ Γl (the paper's choice: the boundary membrane is not shared).
 
 use epivm_core::geometry::face::area_with_gradient;
+use epivm_core::geometry::face_hessian::area_hessian;
 use epivm_core::parallel::{sum_ordered, Scatter};
 use epivm_core::prelude::*;
 
@@ -88,6 +89,18 @@ impl Force for SurfaceTension {
         } else {
             face_scatter(index).accumulate(gradient, kernel)
         }
+    }
+
+    /// Σ_f Γ_f ∇²A_f, face by face in index order (closed-form fan-triangle blocks).
+    fn add_hessian(&self, config: &Configuration, scale: f64, hessian: &mut SparseHessian) -> bool {
+        let index = config.index;
+        let (mut points, mut table) = (Vec::new(), Vec::new());
+        for f in 0..index.face_count() {
+            index.face_points(f, config.positions, &mut points);
+            area_hessian(&points, &mut table);
+            hessian.add_dense(index.face_vertices(f), &table, scale * self.face_tension[f]);
+        }
+        true
     }
 
     fn energy(&self, config: &Configuration) -> f64 {

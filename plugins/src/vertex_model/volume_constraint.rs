@@ -4,6 +4,7 @@
 //! the subspace orthogonal to all ∇V_c (sparse SPD Gram system, cells × cells, solved by sparse
 //! Cholesky) and removes volume drift by Newton steps along the gradients (paper, supplement IV).
 
+use epivm_core::geometry::face_hessian::volume_term_hessian;
 use epivm_core::geometry::{cell_volume, cell_volume_with_gradient};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
@@ -69,6 +70,31 @@ impl Constraint for VolumeConstraint {
             }
             volume - self.targets[c]
         });
+    }
+
+    /// Σ_c w_c ∇²V_c: each face's volume term (trilinear in vertex, vertex and centroid) taken
+    /// about the cell's first vertex held fixed (V does not depend on that point: Σ_f S_f = 0).
+    fn add_hessian(
+        &self,
+        config: &Configuration,
+        weights: &[f64],
+        hessian: &mut SparseHessian,
+    ) -> bool {
+        let index = config.index;
+        let (mut points, mut table) = (Vec::new(), Vec::new());
+        for (c, &weight) in weights.iter().enumerate() {
+            let Some(&first) = index.cell_vertices(c).first() else {
+                continue;
+            };
+            let origin = config.positions[first as usize];
+            for (f, reversed) in index.cell_faces(c) {
+                index.face_points(f, config.positions, &mut points);
+                volume_term_hessian(&points, &origin, &mut table);
+                let sign = if reversed { -1.0 } else { 1.0 };
+                hessian.add_dense(index.face_vertices(f), &table, sign * weight);
+            }
+        }
+        true
     }
 
     fn tolerance(&self) -> f64 {

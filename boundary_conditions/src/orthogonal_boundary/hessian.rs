@@ -1,0 +1,209 @@
+//! Second derivatives of `orthogonal_boundary`'s rows, for assembled Hessians.
+//!
+//! Row k of an edge is the gradient of φ_k = t_k·(u − (u·N̂)N̂) for the basis t_k frozen at the
+//! configuration; its Hessian involves second derivatives of the faces' unit normals. It is
+//! taken here by central differences of that exact gradient (the `rows` kernel), one vertex
+//! coordinate at a time over the edge's own few vertices (its two ends and the apical and basal
+//! faces of its cells), then symmetrised. With a step of 1e-5 on coordinates of order 1 the
+//! error is ≈ h²·|∇⁴φ| + ε·|∇φ|/h ≈ 1e-10 relative: it only perturbs the Newton model, never
+//! the gradient or the constraint itself, so it slows no convergence a solver can measure.
+//! Assembled Hessians of the other rows are closed forms; this one is local and cheap (a few
+//! hundred edges on a large plate).
+
+use epivm_core::prelude::*;
+use nalgebra::Matrix3;
+
+use super::{perpendicular_basis, OrthogonalBoundary, V3};
+
+/// Finite-difference step on vertex coordinates.
+const STEP: f64 = 1e-5;
+
+impl OrthogonalBoundary {
+    /// Adds Σ weights[r]·∇²φ_r over all rows (two per edge, in `evaluate`'s order).
+    pub(super) fn add_row_hessians(
+        &self,
+        config: &Configuration,
+        weights: &[f64],
+        hessian: &mut SparseHessian,
+    ) {
+        let index = config.index;
+        let mut y = config.positions.to_vec();
+        let mut table = Vec::new();
+        for (e, edge) in self.edges.iter().enumerate() {
+            let basis = perpendicular_basis(&self.axis(config, edge).normalize());
+            let mut local: Vec<u32> = vec![edge.apical, edge.basal];
+            for &(f, _) in &edge.faces {
+                local.extend_from_slice(index.face_vertices(f));
+            }
+            local.sort_unstable();
+            local.dedup();
+            let n = local.len();
+            // Column (b, k) of the 3n × 3n table: d/dy_bk of Σ_r w_r ∇φ_r.
+            let mut columns = vec![0.0; 9 * n * n];
+            let (w0, w1) = (weights[2 * e], weights[2 * e + 1]);
+            for (b, &vb) in local.iter().enumerate() {
+                for k in 0..3 {
+                    let mut difference = vec![V3::zeros(); n];
+                    for sign in [1.0, -1.0] {
+                        y[vb as usize][k] = config.positions[vb as usize][k] + sign * STEP;
+                        let shifted = Configuration {
+                            index,
+                            positions: &y,
+                        };
+                        let [(_, g0), (_, g1)] = self.rows(&shifted, edge, &basis);
+                        for (gradient, w) in [(g0, w0), (g1, w1)] {
+                            for (v, g) in gradient {
+                                let a = local.binary_search(&v).expect("edge vertex");
+                                difference[a] += g * (sign * w / (2.0 * STEP));
+                            }
+                        }
+                    }
+                    y[vb as usize][k] = config.positions[vb as usize][k];
+                    for (a, d) in difference.iter().enumerate() {
+                        for r in 0..3 {
+                            columns[(3 * a + r) * 3 * n + 3 * b + k] = d[r];
+                        }
+                    }
+                }
+            }
+            table.clear();
+            table.extend((0..n * n).map(|ab| {
+                let (a, b) = (ab / n, ab % n);
+                Matrix3::from_fn(|r, c| {
+                    let at = |i: usize, j: usize| columns[i * 3 * n + j];
+                    0.5 * (at(3 * a + r, 3 * b + c) + at(3 * b + c, 3 * a + r))
+                })
+            }));
+            hessian.add_dense(&local, &table, 1.0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use epivm_core::hessian::TangentHessian;
+    use epivm_core::testing::SplitMix64;
+    use epivm_plugins::prelude::{HexPlate, SurfaceTension};
+    use epivm_plugins::vertex_model::volume_constraint::VolumeConstraint;
+
+    fn dot(a: &[V3], b: &[V3]) -> f64 {
+        a.iter().zip(b).map(|(p, q)| p.dot(q)).sum()
+    }
+
+    /// A perturbed 3 × 3 plate with the three constraints and forces of the bench plate,
+    /// restored onto the manifold.
+    fn plate() -> (
+        System,
+        Vec<V3>,
+        OrthogonalBoundary,
+        epivm_core::mesh::MeshIndex,
+    ) {
+        let population = HexPlate {
+            noise: 0.05,
+            ..HexPlate::new(3, 3, 0.7)
+        }
+        .generate(2)
+        .unwrap();
+        let index = MeshIndex::build(&population.mesh);
+        let mut x = index.gather_positions(&population.mesh);
+        let mut bc = OrthogonalBoundary {
+            edges: Vec::new(),
+            tolerance: 1e-12,
+        };
+        bc.setup(&population, &index, &x).unwrap();
+        let mut second = OrthogonalBoundary {
+            edges: Vec::new(),
+            tolerance: 1e-12,
+        };
+        second.setup(&population, &index, &x).unwrap();
+        let mut system = System::new(
+            index.clone(),
+            vec![Box::new(SurfaceTension::default())],
+            vec![
+                Box::new(VolumeConstraint::with_default_tolerance()),
+                Box::new(second),
+            ],
+        );
+        system.setup(&population, &x).unwrap();
+        system.restore(&mut x, 0).unwrap();
+        (system, x, bc, index)
+    }
+
+    /// dᵀ(Σ w_r ∇²φ_r)d against the second difference of Σ w_r φ_r (basis frozen at x) along
+    /// d: an independent check of the differenced gradients. Step 1e-4: truncation
+    /// ≈ s²|∇⁴φ| ≈ 1e-8 and round-off ≈ ε|Φ|/s² ≈ 1e-8; tolerance 1e-5 relative.
+    #[test]
+    fn row_hessians_match_second_differences_of_the_rows() {
+        let (_, x, bc, index) = plate();
+        let config = Configuration {
+            index: &index,
+            positions: &x,
+        };
+        let mut rng = SplitMix64::new(4);
+        let weights: Vec<f64> = (0..2 * bc.edges.len())
+            .map(|_| rng.symmetric(1.0))
+            .collect();
+        let mut hessian = SparseHessian::new();
+        bc.add_row_hessians(&config, &weights, &mut hessian);
+        let bases: Vec<[V3; 2]> = bc
+            .edges
+            .iter()
+            .map(|e| perpendicular_basis(&bc.axis(&config, e).normalize()))
+            .collect();
+        let phi = |p: &[V3]| -> f64 {
+            let config = Configuration {
+                index: &index,
+                positions: p,
+            };
+            let mut total = 0.0;
+            for (e, edge) in bc.edges.iter().enumerate() {
+                let axis = bc.axis(&config, edge).normalize();
+                let u = p[edge.apical as usize] - p[edge.basal as usize];
+                for k in 0..2 {
+                    total += weights[2 * e + k] * bases[e][k].dot(&(u - axis * u.dot(&axis)));
+                }
+            }
+            total
+        };
+        for _ in 0..3 {
+            let d: Vec<V3> = x.iter().map(|_| rng.vector(1.0)).collect();
+            let s = 1e-4;
+            let at = |t: f64| phi(&x.iter().zip(&d).map(|(p, q)| p + q * t).collect::<Vec<_>>());
+            let second = (at(s) - 2.0 * at(0.0) + at(-s)) / (s * s);
+            let analytic = dot(&d, &hessian.apply(&d));
+            assert!(analytic.abs() > 1e-2, "no curvature: {analytic}");
+            assert!(
+                (analytic - second).abs() < 1e-5 * analytic.abs(),
+                "dᵀHd = {analytic}, second difference {second}"
+            );
+        }
+    }
+
+    /// The whole assembled Lagrangian Hessian of the bench plate's system (surface tension,
+    /// volumes, orthogonal boundary), projected, equals the matrix-free TangentHessian (central
+    /// differences of ∇L with the rows' basis re-taken at each point: the tangent restriction
+    /// does not depend on how the manifold's equations are written). 1e-6 relative: the
+    /// finite-difference errors of both (≈ 1e-10) with a margin.
+    #[test]
+    fn assembled_products_with_the_boundary_rows_equal_the_tangent_hessian() {
+        let (mut system, x, _, _) = plate();
+        let mut matrix_free = TangentHessian::at(&mut system, &x).unwrap();
+        let (_, ranges) = system.constraint_rows(&x);
+        let mut hessian = SparseHessian::new();
+        system
+            .lagrangian_hessian(&x, matrix_free.multipliers(), &ranges, &mut hessian)
+            .unwrap();
+        let mut rng = SplitMix64::new(8);
+        for _ in 0..3 {
+            let mut v: Vec<V3> = x.iter().map(|_| rng.vector(1.0)).collect();
+            matrix_free.project(&mut v);
+            let expected = matrix_free.apply(&mut system, &v);
+            let mut product = hessian.apply(&v);
+            matrix_free.project(&mut product);
+            let error: Vec<V3> = product.iter().zip(&expected).map(|(a, b)| a - b).collect();
+            let (error, scale) = (dot(&error, &error).sqrt(), dot(&expected, &expected).sqrt());
+            assert!(error < 1e-6 * scale, "{error:.3e} of {scale:.3e}");
+        }
+    }
+}
