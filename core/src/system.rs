@@ -21,6 +21,8 @@ mod restore;
 
 type V3 = Vector3<f64>;
 
+mod lagrangian_hessian;
+
 /// Energy, its split by force, and the total gradient at one configuration.
 #[derive(Clone, Debug)]
 pub struct Evaluation {

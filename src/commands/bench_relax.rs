@@ -22,7 +22,7 @@ use super::bench_relax_profile::{kernel_seconds, Profiled};
 /// Force targets of the table; 1e-7 is the issue's speed-up comparison.
 const TARGETS: [f64; 4] = [1e-4, 1e-6, 1e-7, 1e-8];
 const REFERENCE: f64 = 1e-10;
-pub(super) const SOLVERS: [(&str, &str); 5] = [
+pub(super) const SOLVERS: [(&str, &str); 6] = [
     (
         "overdamped_euler",
         "(name: \"overdamped_euler\", params: (dt: 0.1))",
@@ -32,6 +32,7 @@ pub(super) const SOLVERS: [(&str, &str); 5] = [
     ("lbfgs", "(name: \"lbfgs\")"),
     // No eigen-analysis at the end: the table times the relaxation only.
     ("newton", "(name: \"newton\", params: (modes: 0))"),
+    ("sparse_newton", "(name: \"sparse_newton\")"),
 ];
 
 /// The first state below one force target.
@@ -41,7 +42,7 @@ pub(super) struct Checkpoint {
     pub(super) steps: usize,
     pub(super) gradients: usize,
     pub(super) wall: f64,
-    energy: f64,
+    pub(super) energy: f64,
     asphericity: f64,
 }
 
@@ -56,7 +57,7 @@ pub(super) struct Run {
     profile: epivm_core::profile::Profile,
 }
 
-fn plate_scene(nx: i64, ny: i64, solver: &str) -> String {
+pub(super) fn plate_scene(nx: i64, ny: i64, solver: &str) -> String {
     format!(
         r#"Scene(name: "plate_{nx}_{ny}", seed: 1,
     generator: (name: "hex_plate", params: (nx: {nx}, ny: {ny}, noise: 0.02)),
@@ -234,6 +235,10 @@ fn ratio(problem: &str, runs: &[Run], k: usize) {
 }
 
 pub fn relax(options: &BenchOptions) -> Result<ExitCode, EpivmError> {
+    if options.second_order {
+        super::bench_second_order::second_order(options)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     if options.plot_only {
         let (csv, png) = (
             options.out().join("relax.csv"),

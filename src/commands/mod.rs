@@ -14,6 +14,8 @@ pub mod bench_relax_plot;
 pub mod bench_relax_profile;
 /// `bench relax --large / --scaling / --huge`: the large shells and the growth exponent.
 pub mod bench_relax_sizes;
+/// `bench relax --second-order`: the assembled-Hessian solver against L-BFGS and newton.
+pub mod bench_second_order;
 /// `epivm check`: validate a scene without running it.
 pub mod check;
 /// `epivm plugins`: the registered plugins and their parameters.
