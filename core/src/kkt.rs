@@ -243,8 +243,6 @@ impl KktSolver {
             self.plan = Some(Plan::new(hessian, rows, vertices)?);
         }
         let plan = self.plan.as_ref().expect("set above");
-        let trace = std::env::var_os("EPIVM_TRACE_SPARSE_NEWTON").is_some();
-        let started = std::time::Instant::now();
         let n = 3 * vertices;
         let mut values = vec![0.0; plan.value_count];
         for (b, &(_, _, m)) in hessian.blocks().iter().enumerate() {
@@ -296,17 +294,6 @@ impl KktSolver {
         )
         .map_err(|e| Diagnosis::SingularConstraints(format!("KKT factorisation: {e:?}")))?;
         let ldlt = LdltRef::new(symbolic, &factor);
-        if trace {
-            eprintln!(
-                "kkt: size {} matrix nnz {} factor nnz {} blocks {} factorised in {:.3} s, {} pivots replaced",
-                n + rows.len(),
-                plan.value_count,
-                symbolic.len_val(),
-                hessian.len(),
-                started.elapsed().as_secs_f64(),
-                info.dynamic_regularization_count
-            );
-        }
         let size = n + rows.len();
         let mut b = vec![0.0; size];
         for (v, r) in rhs.iter().enumerate() {

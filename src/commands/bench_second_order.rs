@@ -27,9 +27,12 @@ fn median(values: &mut [f64]) -> f64 {
     }
 }
 
+/// A benchmark problem: its name, its scene for a given solver entry, and whether it is a shell.
+type Problem = (String, Box<dyn Fn(&str) -> String>, bool);
+
 /// Runs the comparison; CSV lines go to `second_order.csv` under `--out`.
 pub fn second_order(options: &BenchOptions) -> Result<(), EpivmError> {
-    let problems: Vec<(String, Box<dyn Fn(&str) -> String>, bool)> = if options.quick {
+    let problems: Vec<Problem> = if options.quick {
         vec![
             (
                 "plate_10_10".into(),

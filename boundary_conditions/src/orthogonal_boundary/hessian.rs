@@ -2,30 +2,64 @@
 //!
 //! Row k of an edge is the gradient of φ_k = t_k·(u − (u·N̂)N̂) for the basis t_k frozen at the
 //! configuration; its Hessian involves second derivatives of the faces' unit normals. It is
-//! taken here by central differences of that exact gradient (the `rows` kernel), one vertex
+//! taken here by central differences of the exact gradient of φ_k for that frozen basis
+//! (`frozen_basis_gradient`: the `rows` kernel is that gradient only at the configuration itself,
+//! where t_k ⊥ N̂ drops the (t_k·N̂) terms, so differencing `rows` would miss them), one vertex
 //! coordinate at a time over the edge's own few vertices (its two ends and the apical and basal
 //! faces of its cells), then symmetrised. With a step of 1e-5 on coordinates of order 1 the
 //! error is ≈ h²·|∇⁴φ| + ε·|∇φ|/h ≈ 1e-10 relative: it only perturbs the Newton model, never
-//! the gradient or the constraint itself, so it slows no convergence a solver can measure.
-//! Assembled Hessians of the other rows are closed forms; this one is local and cheap (a few
-//! hundred edges on a large plate).
-//!
-//! KNOWN BUG (the two tests below fail and are ignored with this reason): `rows` returns the
-//! gradient of φ_k only at the configuration where the basis was taken (t_k ⊥ N̂ drops the
-//! (t_k·N̂) terms); at the shifted points it is not, so these differences miss terms and dᵀHd
-//! is ≈ 10% off on a 3 × 3 plate. The fix: difference the full gradient of φ_k for a frozen
-//! basis. Until then `sparse_newton` still converges on plates (gradient and constraints are
-//! exact; only its model is off), but more slowly.
+//! the gradient or the constraint itself. Assembled Hessians of the other rows are closed forms;
+//! this one is local and cheap (a few hundred edges on a large plate).
 
+use epivm_core::geometry::face::unit_normal_directional_gradient;
 use epivm_core::prelude::*;
 use nalgebra::Matrix3;
 
-use super::{perpendicular_basis, OrthogonalBoundary, V3};
+use super::{perpendicular_basis, BoundaryEdge, OrthogonalBoundary, V3};
 
 /// Finite-difference step on vertex coordinates.
 const STEP: f64 = 1e-5;
 
 impl OrthogonalBoundary {
+    /// ∇φ_k of φ_k = t_k·(u − (u·N̂)N̂) for the basis frozen, at any configuration (not only
+    /// where t_k ⊥ N̂): with P = I − N̂N̂ᵀ and |a| the unnormalised axis,
+    /// ∂φ/∂u = t − (t·N̂)N̂ and, through N̂, Σ_f sign_f ∇(w·n̂_f) with
+    /// w = −((t·N̂)Pu + (u·N̂)Pt)/|a|.
+    fn frozen_basis_gradient(
+        &self,
+        config: &Configuration,
+        edge: &BoundaryEdge,
+        basis: &[V3; 2],
+    ) -> [Vec<(u32, V3)>; 2] {
+        let x = config.positions;
+        let u = x[edge.apical as usize] - x[edge.basal as usize];
+        let axis = self.axis(config, edge);
+        let norm = axis.norm();
+        let normal = axis / norm;
+        let perpendicular = |a: V3| a - normal * a.dot(&normal);
+        let mut points = Vec::with_capacity(6);
+        let mut local = vec![V3::zeros(); 8];
+        basis.map(|t| {
+            let along_u = t - normal * t.dot(&normal);
+            let mut gradient = vec![(edge.apical, along_u), (edge.basal, -along_u)];
+            let w = -(perpendicular(u) * t.dot(&normal) + perpendicular(t) * u.dot(&normal)) / norm;
+            for &(f, sign) in &edge.faces {
+                config.index.face_points(f, x, &mut points);
+                local.resize(points.len(), V3::zeros());
+                unit_normal_directional_gradient(&points, &w, &mut local);
+                gradient.extend(
+                    config
+                        .index
+                        .face_vertices(f)
+                        .iter()
+                        .zip(&local)
+                        .map(|(&v, g)| (v, g * sign)),
+                );
+            }
+            gradient
+        })
+    }
+
     /// Adds Σ weights[r]·∇²φ_r over all rows (two per edge, in `evaluate`'s order).
     pub(super) fn add_row_hessians(
         &self,
@@ -57,7 +91,7 @@ impl OrthogonalBoundary {
                             index,
                             positions: &y,
                         };
-                        let [(_, g0), (_, g1)] = self.rows(&shifted, edge, &basis);
+                        let [g0, g1] = self.frozen_basis_gradient(&shifted, edge, &basis);
                         for (gradient, w) in [(g0, w0), (g1, w1)] {
                             for (v, g) in gradient {
                                 let a = local.binary_search(&v).expect("edge vertex");
@@ -141,7 +175,6 @@ mod tests {
     /// d: an independent check of the differenced gradients. Step 1e-4: truncation
     /// ≈ s²|∇⁴φ| ≈ 1e-8 and round-off ≈ ε|Φ|/s² ≈ 1e-8; tolerance 1e-5 relative.
     #[test]
-    #[ignore = "known bug: `rows` is the gradient of phi only where t is perpendicular to N (at x), so differencing it misses the (t.N) terms; dT H d is ~10% off (speed-hessian report)"]
     fn row_hessians_match_second_differences_of_the_rows() {
         let (_, x, bc, index) = plate();
         let config = Configuration {
@@ -194,7 +227,6 @@ mod tests {
     /// does not depend on how the manifold's equations are written). 1e-6 relative: the
     /// finite-difference errors of both (≈ 1e-10) with a margin.
     #[test]
-    #[ignore = "known bug: `rows` is the gradient of phi only where t is perpendicular to N (at x), so differencing it misses the (t.N) terms; dT H d is ~10% off (speed-hessian report)"]
     fn assembled_products_with_the_boundary_rows_equal_the_tangent_hessian() {
         let (mut system, x, _, _) = plate();
         let mut matrix_free = TangentHessian::at(&mut system, &x).unwrap();

@@ -240,15 +240,6 @@ impl Solver for SparseNewton {
             let solution = self
                 .kkt
                 .solve(&current.hessian, rows, self.shift, DUAL_SHIFT, &rhs)?;
-            if std::env::var_os("EPIVM_TRACE_SPARSE_NEWTON").is_some() {
-                eprintln!(
-                    "step {step} trial {rejected}: shift {:.1e} residual {:.1e} |g| {:.2e} E {energy:.12} |p| {:.2e} last: {last}",
-                    self.shift,
-                    solution.residual,
-                    max_norm(g),
-                    max_norm(&solution.step)
-                );
-            }
             let mut direction = solution.step;
             current.projector.project(&mut direction);
             let gp = dot(g, &direction);
