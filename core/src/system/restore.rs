@@ -151,7 +151,9 @@ impl System {
             let warm = warm.filter(|w| w.factor.size() == rows.len());
             let mut lambda = rows.residuals.clone();
             match warm {
-                Some(warm) if self.cache.factor.is_none() && !stalled => {
+                // Far from the manifold (|g| > CHORD_START, e.g. after a topology change) the
+                // last factor's rows are a poor model: exact Newton steps only, as before.
+                Some(warm) if self.cache.factor.is_none() && !stalled && largest <= CHORD_START => {
                     warm.factor.solve(&mut lambda);
                     before_chord = Some(largest);
                 }
