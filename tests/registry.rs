@@ -57,6 +57,7 @@ fn epivm_plugins_lists_exactly_the_registered_set() {
         ("solver", "lbfgs"),
         ("solver", "newton"),
         ("solver", "overdamped_euler"),
+        ("solver", "sparse_newton"),
         ("writer", "tissue_csv"),
         ("writer", "vtk"),
     ]
