@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # The test command (README, `.ci/run`): installs what the output checks need, then runs every
 # test of the workspace for real. Extra arguments go to `cargo test` (e.g. `--test vtk_output`).
+# The tests run in the release profile, so this reuses every dependency the README's first command
+# (`cargo run --release`) built; the checks each topology event makes stay on in them through
+# epivm-core's `invariant-checks` feature (the root package's dev-dependency).
 #
 # - Python with `vtk` in `.venv/` (tests/vtk_output.rs, tests/exact_volumes.rs, writers/tests/):
 #   EPIVM_VTK_PYTHON, unless it is already set.
@@ -8,7 +11,8 @@
 #   EPIVM_PVPYTHON, unless it is already set.
 # - DejaVu Sans for the text of the PNG plots (src/plot.rs).
 # Debian packages are installed with apt-get (as root, or through sudo). Plain `cargo test
-# --workspace` runs the rest and reports the tests needing a missing tool as ignored, with why.
+# [--release] --workspace` runs the rest and reports the tests needing a missing tool as
+# ignored, with why.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -41,4 +45,4 @@ fi
 
 "$EPIVM_VTK_PYTHON" -c "import vtk" || { echo "EPIVM_VTK_PYTHON=$EPIVM_VTK_PYTHON has no vtk" >&2; exit 1; }
 echo "VTK: $EPIVM_VTK_PYTHON, ParaView: $EPIVM_PVPYTHON"
-cargo test --workspace "$@"
+cargo test --release --workspace "$@"

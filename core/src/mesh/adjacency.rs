@@ -5,7 +5,7 @@
 //! cells share this face" or "which faces meet at this vertex" without rebuilding anything. The
 //! lists keep insertion order (never hash order), so they are deterministic for a given history
 //! of edits. [`Adjacency::matches`] checks them against the faces and cells; the validity check
-//! runs it after every topology operation in debug builds.
+//! runs it after every topology operation in debug builds and with the `invariant-checks` feature.
 
 use slotmap::{SecondaryMap, SlotMap};
 

@@ -122,7 +122,7 @@ pub fn extrude_boundary_cell(
         .ok_or(BoundaryExtrusionRefusal::Malformed(
             "a vertex without a twin",
         ))?;
-    #[cfg(debug_assertions)]
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     let euler_before = super::validity::euler_characteristic(mesh);
     mesh.remove_cell(cell);
     for f in boundary_faces.into_iter().chain([apical_face, basal_face]) {
@@ -134,7 +134,7 @@ pub fn extrude_boundary_cell(
             .expect("no face uses the cell's own vertices now");
     }
     // The whole mesh: the operation changes the boundary of the region around it.
-    #[cfg(debug_assertions)]
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     if let Err(e) = super::validity::check_after_operation(mesh, euler_before) {
         panic!("a boundary extrusion left an invalid mesh: {e}");
     }

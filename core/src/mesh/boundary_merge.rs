@@ -110,7 +110,7 @@ pub fn merge_boundary_edge(
     if let Some(cell) = inverted_cell(mesh, &cells, &edit) {
         return Err(MergeRefusal::WouldInvert { cell });
     }
-    #[cfg(debug_assertions)]
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     let euler_before = super::validity::region_euler_characteristic(mesh, &cells);
     for (face, loop_) in loops {
         mesh.replace_face_vertices(face, loop_)
@@ -127,7 +127,7 @@ pub fn merge_boundary_edge(
     for (v, x) in positions {
         mesh.set_position(v, x);
     }
-    #[cfg(debug_assertions)]
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     if let Err(e) = super::validity::check_region(mesh, &cells, euler_before) {
         panic!("a boundary merge left an invalid mesh: {e}");
     }

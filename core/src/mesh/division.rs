@@ -136,7 +136,7 @@ pub fn divide_cell(
     // Kept to undo a split that folds a face (checked at the end, on the cells it touched).
     let backup = mesh.clone();
     let mut touched: Vec<CellHandle> = neighbours(mesh, cell, &faces);
-    #[cfg(debug_assertions)]
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     let euler_before = {
         let mut region = touched.clone();
         region.push(cell);
@@ -237,7 +237,7 @@ pub fn divide_cell(
         *mesh = backup;
         return Err(DivisionRefusal::WouldInvert { cell });
     }
-    #[cfg(debug_assertions)]
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     if let Err(e) = super::validity::check_region(mesh, &touched, euler_before) {
         panic!("division left an invalid mesh: {e}");
     }

@@ -159,8 +159,8 @@ pub fn extrude_cell(mesh: &mut Mesh, cell: CellHandle) -> Result<Extrusion, Extr
         centroid(&points(&apical_loop)),
         centroid(&points(&basal_loop)),
     );
-    // Debug builds check what the extrusion touched (the cell's neighbours) in O(1) work.
-    #[cfg(debug_assertions)]
+    // Debug builds (and `invariant-checks`) check what the extrusion touched (the cell's neighbours) in O(1) work.
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     let euler_before = {
         let mut region = neighbours.clone();
         region.push(cell);
@@ -191,7 +191,7 @@ pub fn extrude_cell(mesh: &mut Mesh, cell: CellHandle) -> Result<Extrusion, Extr
         mesh.remove_vertex(v)
             .expect("no face uses the cell's vertices now");
     }
-    #[cfg(debug_assertions)]
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     if let Err(e) = super::validity::check_region(mesh, &neighbours, euler_before) {
         panic!("extrusion left an invalid mesh: {e}");
     }

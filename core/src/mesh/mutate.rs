@@ -4,7 +4,7 @@
 //! Each mutator checks its preconditions first and changes nothing when it refuses, keeps the
 //! [adjacency](super::Adjacency) current and bumps the topology version. They are the building
 //! blocks of topology operations (T1, division, extrusion); an operation is responsible for
-//! leaving a valid mesh, which `validity` checks after it in debug builds.
+//! leaving a valid mesh, which `validity` checks after it in debug builds (and with `invariant-checks`).
 
 use nalgebra::Vector3;
 

@@ -9,7 +9,8 @@
 //! generator's choice ([`MeshKind`], stored in the mesh), so a model that is not a monolayer (a
 //! triangulated elastic shell) is not held to monolayer rules.
 //!
-//! Topology operations call [`check_region`] in debug builds on the cells they touched: the
+//! Topology operations call [`check_region`] in debug builds (and with the `invariant-checks`
+//! feature, on in the workspace's tests) on the cells they touched: the
 //! rules on a copy of that region, the adjacency around it, and the Euler characteristic of the
 //! region's surface unchanged (the region's boundary is not changed by the operation, so the
 //! whole surface's χ is unchanged exactly when the region's is). [`check_after_operation`] is the

@@ -272,15 +272,15 @@ fn perform(
 ) -> Result<FaceHandle, T1Refusal> {
     let edits = edit::edits(mesh, plan, lengths);
     edit::check_geometry(mesh, plan, &edits)?;
-    // Debug builds check what the transition touched in O(1) work.
-    #[cfg(debug_assertions)]
+    // Debug builds (and `invariant-checks`) check what the transition touched in O(1) work.
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     let (cells, euler_before) = {
         let cells = plan.present();
         let euler = super::validity::region_euler_characteristic(mesh, &cells);
         (cells, euler)
     };
     let new_face = edit::commit(mesh, plan, edits);
-    #[cfg(debug_assertions)]
+    #[cfg(any(debug_assertions, feature = "invariant-checks"))]
     if let Err(e) = super::validity::check_region(mesh, &cells, euler_before) {
         panic!("T1 left an invalid mesh: {e}");
     }
