@@ -89,6 +89,11 @@ impl Constraint for ClampedStretch {
         MeshShape::PLATE
     }
 
+    /// Its plate edges are found once and followed by vertex ([`TrackedPlateEdges`]).
+    fn follows_free_boundary(&self) -> bool {
+        true
+    }
+
     fn setup(&mut self, _: &Population, index: &MeshIndex, x: &[V3]) -> Result<(), ConfigError> {
         let plate = (self.plate)
             .analyse(index, x)

@@ -121,6 +121,11 @@ impl Force for EdgeStress {
         MeshShape::PLATE
     }
 
+    /// Its plate edges are found once and followed by vertex ([`TrackedPlateEdges`]).
+    fn follows_free_boundary(&self) -> bool {
+        true
+    }
+
     fn setup(&mut self, population: &Population, index: &MeshIndex) -> Result<(), ConfigError> {
         self.prepare(index, &index.gather_positions(&population.mesh))
     }

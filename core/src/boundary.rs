@@ -19,4 +19,13 @@ impl BoundaryCondition {
             BoundaryCondition::Force(f) => f.requires(),
         }
     }
+
+    /// Whether the condition follows the free boundary by vertex (its constraint's or force's
+    /// `follows_free_boundary`).
+    pub fn follows_free_boundary(&self) -> bool {
+        match self {
+            BoundaryCondition::Constraint(c) => c.follows_free_boundary(),
+            BoundaryCondition::Force(f) => f.follows_free_boundary(),
+        }
+    }
 }

@@ -1,10 +1,15 @@
 //! Which meshes a component works on. The generated mesh has one [`MeshShape`] (read off the
 //! mesh itself, so no generator can misdeclare it); each force, constraint, boundary condition
 //! and modifier lists the shapes it accepts (`requires`, default: all). `Simulation::build`
-//! refuses an incompatible pair before anything runs, with one error naming both.
+//! refuses an incompatible pair before anything runs, with one error naming both. It refuses in
+//! the same way a modifier that rearranges a plate's free boundary beside a boundary condition
+//! that follows that boundary by vertex.
 
+use crate::boundary::BoundaryCondition;
 use crate::error::ConfigError;
 use crate::mesh::{FaceKind, MeshIndex, NO_CELL, NO_TWIN};
+use crate::modifier::Modifier;
+use crate::scene::Scene;
 
 /// What kind of mesh a generator built.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -91,6 +96,40 @@ pub fn check_pair(
             shape.describe()
         ),
     ))
+}
+
+/// Refuses a modifier that rearranges the plate's free boundary (its
+/// [`Modifier::rearranges_free_boundary`] parameter) beside a boundary condition that follows
+/// that boundary by vertex ([`BoundaryCondition::follows_free_boundary`]); the error is at the
+/// modifier's parameter and names both.
+pub(crate) fn check_free_boundary(
+    scene: &Scene,
+    modifiers: &[Box<dyn Modifier>],
+    conditions: &[Box<BoundaryCondition>],
+) -> Result<(), ConfigError> {
+    let Some((c, _)) = conditions
+        .iter()
+        .enumerate()
+        .find(|(_, c)| c.follows_free_boundary())
+    else {
+        return Ok(());
+    };
+    for (m, modifier) in modifiers.iter().enumerate() {
+        if let Some(parameter) = modifier.rearranges_free_boundary() {
+            let modifier = &scene.modifiers[m].name;
+            let condition = &scene.boundary_conditions[c].name;
+            return Err(ConfigError::new(
+                format!("modifiers[{m}].params.{parameter}"),
+                format!(
+                    "`{modifier}` rearranges the plate's free boundary here, but `{condition}` \
+                     (boundary_conditions[{c}]) acts on the plate edges it found at the start, \
+                     by vertex, and would lose them mid-run; leave `{parameter}` at its default \
+                     (refuse) with that boundary condition"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -59,4 +59,13 @@ pub trait Force: Named + Send + Sync {
     fn requires(&self) -> &'static [MeshShape] {
         MeshShape::ANY
     }
+
+    /// Whether this holds vertices of a plate's free boundary by handle from its first set-up
+    /// (the plate edges a load or support acts on), so that a modifier removing them or taking
+    /// them off the boundary would break it mid-run. Default: false. A scene pairing it with
+    /// such a modifier ([`crate::modifier::Modifier::rearranges_free_boundary`]) is refused
+    /// before anything runs.
+    fn follows_free_boundary(&self) -> bool {
+        false
+    }
 }

@@ -234,6 +234,15 @@ pub trait Modifier: Named + Send {
         MeshShape::ANY
     }
 
+    /// The parameter (e.g. `"free_boundary"`) with which this modifier removes vertices of a
+    /// plate's free boundary or takes them off it (free-boundary T1s, merges, boundary
+    /// extrusions); `None` (the default) when it never does. A scene pairing it with a boundary
+    /// condition that follows the free boundary by vertex
+    /// ([`crate::force::Force::follows_free_boundary`]) is refused before anything runs.
+    fn rearranges_free_boundary(&self) -> Option<&'static str> {
+        None
+    }
+
     /// What this modifier keeps between steps that its hooks read later (counters, schedules,
     /// pending refusals), for a checkpoint; numbers as bits ([`crate::checkpoint::exact`]).
     /// Default: nothing, right for a modifier whose randomness and decisions are a pure

@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 
 use crate::analysis::{Analysis, AnalysisContext};
 use crate::boundary::BoundaryCondition;
-use crate::compatibility::{check_pair, MeshShape};
+use crate::compatibility::{check_free_boundary, check_pair, MeshShape};
 use crate::constraint::Constraint;
 use crate::error::{ConfigError, Diagnosis, EpivmError};
 use crate::force::Force;
@@ -132,6 +132,7 @@ impl Simulation {
         check("constraints", &scene.constraints, accepts)?;
         let accepts = conditions.iter().map(|c| c.requires()).collect();
         check("boundary_conditions", &scene.boundary_conditions, accepts)?;
+        check_free_boundary(&scene, &modifiers, &conditions)?;
         for modifier in &mut modifiers {
             modifier.setup(&mut population)?;
         }

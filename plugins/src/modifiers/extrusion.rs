@@ -158,6 +158,11 @@ impl Modifier for CellExtrusion {
         MeshShape::MONOLAYER
     }
 
+    /// `free_boundary: "remove"` takes boundary cells, and their boundary vertices, away.
+    fn rearranges_free_boundary(&self) -> Option<&'static str> {
+        (self.params.free_boundary == BoundaryExtrusion::Remove).then_some("free_boundary")
+    }
+
     fn update_population(&mut self, context: &mut PopulationContext) -> Result<Changes, Diagnosis> {
         let mut changes = Changes::none();
         let candidates = self.candidates(context);

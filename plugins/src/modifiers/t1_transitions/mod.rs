@@ -226,6 +226,11 @@ fn merge_reason(refusal: &MergeRefusal) -> &'static str {
 }
 
 impl Modifier for T1Transitions {
+    /// `free_boundary: "rearrange"` moves boundary vertices off the boundary and merges them.
+    fn rearranges_free_boundary(&self) -> Option<&'static str> {
+        (self.free_boundary == FreeBoundary::Rearrange).then_some("free_boundary")
+    }
+
     fn update_population(&mut self, context: &mut PopulationContext) -> Result<Changes, Diagnosis> {
         let short = short_edges(
             context.index(),
