@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Issue 12, criterion 5: the two dynamics on the proliferating plate, 5 seeds each.
 #
-#   [MAX_CELLS=N] scripts/growth_dynamics.sh [OUT_DIR] [SEEDS...]
-#                                  (defaults: MAX_CELLS=300, output/growth_dynamics, seeds 1 2 3 4 5)
+#   [MAX_CELLS=N] [RATE=R] [DYNAMICS="growing_plate ..."] [EPIVM=bin] scripts/growth_dynamics.sh [OUT_DIR] [SEEDS...]
+#       (defaults: MAX_CELLS=300, RATE=0.05 (the scenes' growth rate), both scenes,
+#        output/growth_dynamics, seeds 1 2 3 4 5)
 #
 # Runs scenes/growing_plate.ron (overdamped Euler) and scenes/growing_plate_quasi_static.ron
 # (quasi-static stages, L-BFGS) for each seed under `nice -n 10` with the release binary, both
@@ -15,13 +16,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 max_cells=${MAX_CELLS:-300}
+# A slower growth rate gives the overdamped dynamics more relaxation time per division: its
+# side distribution should approach the quasi-static one as RATE -> 0.
+rate=${RATE:-0.05}
+read -r -a dynamics_list <<< "${DYNAMICS:-growing_plate growing_plate_quasi_static}"
 out=${1:-output/growth_dynamics}
 shift || true
 seeds=("$@")
 [ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4 5)
-cargo build --release --bin epivm
+# EPIVM=path: a binary already built (default: build target/release/epivm).
+if [ -n "${EPIVM:-}" ]; then epivm=$EPIVM; else cargo build --release --bin epivm; epivm=target/release/epivm; fi
 mkdir -p "$out"
-for dynamics in growing_plate growing_plate_quasi_static; do
+for dynamics in "${dynamics_list[@]}"; do
   for seed in "${seeds[@]}"; do
     dir="$out/$dynamics/seed_$seed"
     if [ -f "$dir/summary.json" ]; then
@@ -29,16 +35,19 @@ for dynamics in growing_plate growing_plate_quasi_static; do
     fi
     mkdir -p "$dir"
     sed -e "s/^    seed: [0-9]*,/    seed: $seed,/" -e "s/max_cells: Some([0-9]*)/max_cells: Some($max_cells)/" \
+      -e "s/law: \"exponential\", rate: 0.05,/law: \"exponential\", rate: $rate,/" \
       "scenes/$dynamics.ron" > "$dir/scene.ron"
-    nice -n 10 target/release/epivm run "$dir/scene.ron" --out "$dir" --quiet
+    grep -q "rate: $rate," "$dir/scene.ron" || { echo "no growth rate to set in scenes/$dynamics.ron" >&2; exit 1; }
+    nice -n 10 "$epivm" run "$dir/scene.ron" --out "$dir" --quiet
   done
 done
-python3 - "$out" "${seeds[@]}" <<'PY'
+python3 - "$out" "${#dynamics_list[@]}" "${dynamics_list[@]}" "${seeds[@]}" <<'PY'
 import json, statistics, sys
-out, seeds = sys.argv[1], sys.argv[2:]
+out, n = sys.argv[1], int(sys.argv[2])
+dynamics_list, seeds = sys.argv[3:3 + n], sys.argv[3 + n:]
 print(f"{'dynamics':28} {'seed':>4} {'wall s':>8} {'steps':>7} {'cells':>6} " + " ".join(f"{n:>6}" for n in "45678"))
 table = {}
-for dynamics in ("growing_plate", "growing_plate_quasi_static"):
+for dynamics in dynamics_list:
     for seed in seeds:
         s = json.load(open(f"{out}/{dynamics}/seed_{seed}/summary.json"))
         late = s["side_fractions_late"]
