@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Issue 12, criterion 5: the two dynamics on the proliferating plate, 5 seeds each.
 #
-#   [MAX_CELLS=N] [RATE=R] [DYNAMICS="growing_plate ..."] [EPIVM=bin] scripts/growth_dynamics.sh [OUT_DIR] [SEEDS...]
-#       (defaults: MAX_CELLS=300, RATE=0.05 (the scenes' growth rate), both scenes,
+#   [MAX_CELLS=N] [RATE=R] [T1_THRESHOLD=L] [DYNAMICS="growing_plate ..."] [EPIVM=bin]
+#       scripts/growth_dynamics.sh [OUT_DIR] [SEEDS...]
+#       (defaults: MAX_CELLS=300, RATE=0.05 (the scenes' growth rate), T1_THRESHOLD=0.05 (the
+#        scenes' t1_transitions threshold; the new edge is 1.5x it), both scenes,
 #        output/growth_dynamics, seeds 1 2 3 4 5)
 #
 # Runs scenes/growing_plate.ron (overdamped Euler) and scenes/growing_plate_quasi_static.ron
@@ -19,6 +21,7 @@ max_cells=${MAX_CELLS:-300}
 # A slower growth rate gives the overdamped dynamics more relaxation time per division: its
 # side distribution should approach the quasi-static one as RATE -> 0.
 rate=${RATE:-0.05}
+threshold=${T1_THRESHOLD:-0.05}
 read -r -a dynamics_list <<< "${DYNAMICS:-growing_plate growing_plate_quasi_static}"
 out=${1:-output/growth_dynamics}
 shift || true
@@ -36,8 +39,10 @@ for dynamics in "${dynamics_list[@]}"; do
     mkdir -p "$dir"
     sed -e "s/^    seed: [0-9]*,/    seed: $seed,/" -e "s/max_cells: Some([0-9]*)/max_cells: Some($max_cells)/" \
       -e "s/law: \"exponential\", rate: 0.05,/law: \"exponential\", rate: $rate,/" \
+      -e "s/params: (threshold: 0.05, length:/params: (threshold: $threshold, length:/" \
       "scenes/$dynamics.ron" > "$dir/scene.ron"
     grep -q "rate: $rate," "$dir/scene.ron" || { echo "no growth rate to set in scenes/$dynamics.ron" >&2; exit 1; }
+    grep -q "threshold: $threshold," "$dir/scene.ron" || { echo "no T1 threshold to set in scenes/$dynamics.ron" >&2; exit 1; }
     nice -n 10 "$epivm" run "$dir/scene.ron" --out "$dir" --quiet
   done
 done
