@@ -131,43 +131,51 @@ fn a_syntax_error_keeps_rons_own_position_and_gets_no_second_one() {
     );
 }
 
-/// A plate under `edge_stress` (loads on the edges it found at the start, followed by vertex)
-/// with a modifier that rearranges the free boundary would lose those edges mid-run: refused by
+/// A plate under a boundary condition that follows the plate edges it found at the start by
+/// vertex (`edge_stress`, `simply_supported`, `straight_edges`, `clamped_stretch`) with a
+/// modifier that rearranges the free boundary would lose those edges mid-run: refused by
 /// `check` and `run` at the modifier's `free_boundary`, naming both; with the default (refuse)
 /// the same scene is accepted.
 #[test]
 fn a_modifier_rearranging_the_free_boundary_beside_tracked_plate_edges_is_refused() {
-    let with = |modifier: &str| {
+    let with = |condition: &str, modifier: &str| {
         plate_scene("nx: 4, ny: 4", SOLVER, "")
             .replace(
                 "[(name: \"orthogonal_boundary\")]",
-                "[(name: \"edge_stress\", params: (sigma_xx: 0.1, sigma_yy: 0.0))]",
+                &format!("[(name: \"{condition}\")]"),
             )
             .replace(
                 "    solver:",
                 &format!("    modifiers: [{modifier}],\n    solver:"),
             )
     };
-    let t1 = with("(name: \"t1_transitions\", params: (free_boundary: \"rearrange\"))");
+    let rearrange = "(name: \"t1_transitions\", params: (free_boundary: \"rearrange\"))";
+    for condition in [
+        "edge_stress",
+        "simply_supported",
+        "straight_edges",
+        "clamped_stretch",
+    ] {
+        fails_at(
+            &with(condition, rearrange),
+            "modifiers[0].params.free_boundary",
+            "\"rearrange\"",
+            &format!("`{condition}` (boundary_conditions[0])"),
+        );
+    }
+    let remove = "(name: \"extrusion\", params: (free_boundary: \"remove\"))";
     fails_at(
-        &t1,
-        "modifiers[0].params.free_boundary",
-        "\"rearrange\"",
-        "`edge_stress` (boundary_conditions[0])",
-    );
-    let extrusion = with("(name: \"extrusion\", params: (free_boundary: \"remove\"))");
-    fails_at(
-        &extrusion,
+        &with("edge_stress", remove),
         "modifiers[0].params.free_boundary",
         "\"remove\"",
         "`extrusion` rearranges the plate's free boundary",
     );
     let dir = tempfile::tempdir().unwrap();
-    for scene in [
-        with("(name: \"t1_transitions\", params: (free_boundary: \"refuse\"))"),
-        with("(name: \"extrusion\")"),
+    for modifier in [
+        "(name: \"t1_transitions\", params: (free_boundary: \"refuse\"))",
+        "(name: \"extrusion\")",
     ] {
-        let path = write_scene(dir.path(), "refuse.ron", &scene);
+        let path = write_scene(dir.path(), "refuse.ron", &with("edge_stress", modifier));
         let out = run(&["check", path.to_str().unwrap()]);
         assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     }
