@@ -190,14 +190,9 @@ fn plan(mesh: &Mesh, p: VertexHandle, q: VertexHandle) -> Result<Plan, MergeRefu
         ));
     };
     let face_of = |kind| {
-        let mut found = (mesh.cell(cell).expect("live cell").faces.iter())
-            .filter(|o| mesh.face(o.face).is_some_and(|f| f.kind == kind));
-        match (found.next(), found.next()) {
-            (Some(o), None) => Ok(o.face),
-            _ => Err(MergeRefusal::Malformed(
-                "a cell without exactly one apical and one basal face",
-            )),
-        }
+        (mesh.sheet_face(cell, kind).map(|o| o.face)).ok_or(MergeRefusal::Malformed(
+            "a cell without exactly one apical and one basal face",
+        ))
     };
     let faces = [face_of(FaceKind::Apical)?, face_of(FaceKind::Basal)?];
     let apical_loop = &mesh.face(faces[0]).expect("live face").vertices;

@@ -130,8 +130,13 @@ pub fn divide_cell(
         .ok_or(DivisionRefusal::MissingCell)?
         .faces
         .clone();
-    let apical = sheet_face(mesh, &faces, FaceKind::Apical)?;
-    let basal = sheet_face(mesh, &faces, FaceKind::Basal)?;
+    let sheet = |kind| {
+        mesh.sheet_face(cell, kind)
+            .ok_or(DivisionRefusal::Malformed(
+                "not exactly one apical and one basal face",
+            ))
+    };
+    let (apical, basal) = (sheet(FaceKind::Apical)?, sheet(FaceKind::Basal)?);
     let crossings = crossings(mesh, apical.face, plane)?;
     // Kept to undo a split that folds a face (checked at the end, on the cells it touched).
     let backup = mesh.clone();
@@ -269,31 +274,6 @@ fn has_folded_face(mesh: &Mesh, cell: CellHandle) -> bool {
         let outward = if o.reversed { -area } else { area };
         (crate::geometry::centroid(&points) - centre).dot(&outward) <= 0.0
     })
-}
-
-/// A cell's face on one sheet and whether the cell sees it reversed.
-struct SheetFace {
-    face: FaceHandle,
-    reversed: bool,
-}
-
-fn sheet_face(
-    mesh: &Mesh,
-    faces: &[OrientedFace],
-    kind: FaceKind,
-) -> Result<SheetFace, DivisionRefusal> {
-    let mut found = faces
-        .iter()
-        .filter(|o| mesh.face(o.face).is_some_and(|f| f.kind == kind));
-    match (found.next(), found.next()) {
-        (Some(o), None) => Ok(SheetFace {
-            face: o.face,
-            reversed: o.reversed,
-        }),
-        _ => Err(DivisionRefusal::Malformed(
-            "not exactly one apical and one basal face",
-        )),
-    }
 }
 
 /// The cells other than `cell` that share a face with it.

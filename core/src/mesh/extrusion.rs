@@ -82,13 +82,9 @@ pub fn extrude_cell(mesh: &mut Mesh, cell: CellHandle) -> Result<Extrusion, Extr
         .clone();
     let kind = |f: FaceHandle| mesh.face(f).expect("live face").kind;
     let of_kind = |k: FaceKind| {
-        let mut found = faces.iter().filter(|o| kind(o.face) == k);
-        match (found.next(), found.next()) {
-            (Some(o), None) => Ok(o.face),
-            _ => Err(ExtrusionRefusal::Malformed(
-                "a cell without exactly one apical and one basal face",
-            )),
-        }
+        (mesh.sheet_face(cell, k).map(|o| o.face)).ok_or(ExtrusionRefusal::Malformed(
+            "a cell without exactly one apical and one basal face",
+        ))
     };
     let (apical_face, basal_face) = (of_kind(FaceKind::Apical)?, of_kind(FaceKind::Basal)?);
     let laterals: Vec<FaceHandle> = (faces.iter().map(|o| o.face))

@@ -228,6 +228,18 @@ impl Mesh {
     pub fn cell(&self, c: CellHandle) -> Option<&Cell> {
         self.cells.get(c)
     }
+    /// The one face of `kind` (apical or basal) of monolayer cell `c`, as the cell sees it;
+    /// `None` when the cell is gone or has no such face or several.
+    pub fn sheet_face(&self, c: CellHandle, kind: FaceKind) -> Option<OrientedFace> {
+        let faces = &self.cell(c)?.faces;
+        let mut found = faces
+            .iter()
+            .filter(|o| self.face(o.face).is_some_and(|f| f.kind == kind));
+        match (found.next(), found.next()) {
+            (Some(&o), None) => Some(o),
+            _ => None,
+        }
+    }
     /// All vertices in slot order (deterministic for a given history of edits).
     pub fn vertices(&self) -> impl Iterator<Item = (VertexHandle, &Vertex)> {
         self.vertices.iter()

@@ -274,11 +274,7 @@ pub(super) fn sheet_face(
     cell: CellHandle,
     kind: FaceKind,
 ) -> Result<SheetFace, T1Refusal> {
-    let faces = &mesh.cell(cell).expect("live cell").faces;
-    let mut found = faces
-        .iter()
-        .filter(|o| mesh.face(o.face).is_some_and(|f| f.kind == kind));
-    let (Some(oriented), None) = (found.next(), found.next()) else {
+    let Some(oriented) = mesh.sheet_face(cell, kind) else {
         return Err(T1Refusal::Malformed(
             "a cell without exactly one apical and one basal face",
         ));
