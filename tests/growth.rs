@@ -304,3 +304,38 @@ fn many_sided_cells_divide_early_only_above_min_volume() {
     assert_eq!(attempted, expected);
     assert_eq!(many_sided(1.5).0, 0);
 }
+
+/// `tissue_observables` with `every_time: Some(1.0)` samples once per unit of the processes'
+/// clock in both dynamics: after a run whose last clock is T, floor(T) + 1 samples (ticks 0, 1,
+/// …, floor(T)), whether the clock advances by the Euler's 0.05 or by quasi-static stages of
+/// 0.25. (Sampling by steps would give the quasi-static run one sample per 20 solver
+/// iterations instead, however many stages they span.)
+#[test]
+fn clock_sampling_takes_one_sample_per_unit_of_the_processes_clock_in_both_dynamics() {
+    let observables = r#"(name: "tissue_observables", params: (every_time: Some(1.0))),"#;
+    let lbfgs = r#"(name: "lbfgs", stop: (max_force: 1e-5))"#;
+    for (dynamics, solver, steps) in [
+        ("", EULER, 200),
+        ("dynamics: QuasiStatic(increment: 0.25),", lbfgs, 600),
+    ] {
+        let mut scene = scene("exponential", 0.1, dynamics, solver, steps);
+        // The observables' entry, read as a scene reads it.
+        let holder = format!(
+            r#"Scene(name: "m", generator: (name: "hex_plate", params: (nx: 2, ny: 2)),
+            modifiers: [{observables}], solver: (name: "lbfgs"))"#
+        );
+        let entry = Scene::from_ron(&holder, "m").unwrap().modifiers.remove(0);
+        scene.modifiers.push(entry);
+        let (_, outcome, watch) = run(scene);
+        let last = *watch.clocks.last().unwrap();
+        assert!(last > 2.0, "{dynamics}: the clock reached only {last}");
+        let samples = outcome.summary.observables["side_samples"]
+            .as_u64()
+            .unwrap();
+        assert_eq!(
+            samples,
+            last.floor() as u64 + 1,
+            "{dynamics}: last clock {last}"
+        );
+    }
+}

@@ -83,7 +83,15 @@ pub const SIDES: std::ops::RangeInclusive<usize> = 3..=9;
 /// Fractions of cells with 3, 4, …, ≥ 9 sides ([`SIDES`]; a cell with fewer than 3 counts as 3),
 /// and the mean number of sides.
 pub fn side_fractions(index: &MeshIndex) -> (Vec<f64>, f64) {
-    let sides = cell_sides(index);
+    side_fractions_of(index, |_| true)
+}
+
+/// [`side_fractions`] of the cells `keep` accepts (all fractions 0 and mean 0 if none).
+pub fn side_fractions_of(index: &MeshIndex, keep: impl Fn(usize) -> bool) -> (Vec<f64>, f64) {
+    let sides: Vec<usize> = (cell_sides(index).into_iter().enumerate())
+        .filter(|&(c, _)| keep(c))
+        .map(|(_, s)| s)
+        .collect();
     let n = sides.len().max(1) as f64;
     let (low, high) = (*SIDES.start(), *SIDES.end());
     let mut counts = vec![0usize; high - low + 1];
@@ -92,6 +100,17 @@ pub fn side_fractions(index: &MeshIndex) -> (Vec<f64>, f64) {
     }
     let mean = sides.iter().sum::<usize>() as f64 / n;
     (counts.iter().map(|&c| c as f64 / n).collect(), mean)
+}
+
+/// Whether each cell touches the free boundary: it has a lateral face no other cell shares.
+pub fn on_free_boundary(index: &MeshIndex) -> Vec<bool> {
+    (0..index.cell_count())
+        .map(|c| {
+            (index.cell_faces(c)).any(|(f, _)| {
+                index.face_kind[f] == FaceKind::Lateral && index.face_cell_count(f) == 1
+            })
+        })
+        .collect()
 }
 
 /// Topological defects relative to a regular coordination: the cells whose number of sides
