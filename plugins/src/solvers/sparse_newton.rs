@@ -51,7 +51,7 @@ impl Default for SparseNewtonParams {
         Self {
             initial_shift: 1e-2,
             min_shift: 1e-9,
-            max_step: 0.2,
+            max_step: 0.5,
             accept_ratio: 1e-3,
             max_rejections: 30,
             energy_noise: 1e-13,
