@@ -8,7 +8,7 @@
 
 use nalgebra::Vector3;
 
-use super::face::{volume_term, volume_term_gradient};
+use super::face::{volume_term, volume_term_with_gradient};
 use super::volume::cell_centre_of_mass;
 use crate::mesh::{FaceKind, MeshIndex};
 
@@ -67,8 +67,7 @@ pub fn enclosed_volume_with_gradient(
     for (f, sign) in sheet_faces(index, sheet) {
         index.face_points(f, positions, &mut points);
         local.resize(points.len(), V3::zeros());
-        volume -= sign * volume_term(&points, &o);
-        volume_term_gradient(&points, &o, &mut local);
+        volume -= sign * volume_term_with_gradient(&points, &o, &mut local);
         for (&v, g) in index.face_vertices(f).iter().zip(&local) {
             gradient[v as usize] -= g * (sign * scale);
         }

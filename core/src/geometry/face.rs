@@ -103,13 +103,22 @@ pub fn volume_term(points: &[V3], origin: &V3) -> f64 {
 
 /// Gradient of [`volume_term`] for a fixed origin: (1/3)[S/n + ½ (r_{i+1} − r_{i−1}) × (p − o)].
 pub fn volume_term_gradient(points: &[V3], origin: &V3, gradient: &mut [V3]) {
+    volume_term_with_gradient(points, origin, gradient);
+}
+
+/// [`volume_term`] and its gradient ([`volume_term_gradient`]) from one centroid and one vector
+/// area: the same operations in the same order as the two apart, so the same bits.
+pub fn volume_term_with_gradient(points: &[V3], origin: &V3, gradient: &mut [V3]) -> f64 {
     let n = points.len();
-    let s = vector_area(points) / n as f64;
+    let area = vector_area(points);
     let arm = centroid(points) - origin;
+    let term = arm.dot(&area) / 3.0;
+    let s = area / n as f64;
     vector_area_directional_gradient(points, &arm, gradient);
     for g in &mut gradient[..n] {
         *g = (*g + s) / 3.0;
     }
+    term
 }
 
 #[cfg(test)]

@@ -51,18 +51,16 @@ pub fn cell_volume_with_gradient(
     let mut points = Vec::with_capacity(8);
     let mut local = Vec::with_capacity(8);
     let mut volume = 0.0;
+    let (slots, mut next) = (index.cell_face_local_vertices(cell), 0);
     for (f, reversed) in index.cell_faces(cell) {
         index.face_points(f, positions, &mut points);
         local.resize(points.len(), V3::zeros());
         let sign = if reversed { -1.0 } else { 1.0 };
-        volume += sign * face::volume_term(&points, &o);
-        face::volume_term_gradient(&points, &o, &mut local);
-        for (&v, g) in index.face_vertices(f).iter().zip(&local) {
-            let k = vertices
-                .binary_search(&v)
-                .expect("face vertex belongs to its cell");
-            gradient[k] += sign * g;
+        volume += sign * face::volume_term_with_gradient(&points, &o, &mut local);
+        for (&k, g) in slots[next..next + local.len()].iter().zip(&local) {
+            gradient[k as usize] += sign * g;
         }
+        next += local.len();
     }
     volume
 }

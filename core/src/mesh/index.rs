@@ -44,6 +44,10 @@ pub struct MeshIndex {
     cell_face_reversed: Vec<bool>,
     cell_vertex_offsets: Vec<u32>,
     cell_vertex_ids: Vec<u32>,
+    /// For each cell, its faces' vertices (faces in `cell_faces` order) as positions in
+    /// `cell_vertices(c)`: the gradient kernels accumulate by these instead of searching.
+    cell_face_local_offsets: Vec<u32>,
+    cell_face_local_ids: Vec<u32>,
     vertex_of: SecondaryMap<VertexHandle, u32>,
     cell_of: SecondaryMap<CellHandle, u32>,
 }
@@ -89,6 +93,7 @@ impl MeshIndex {
 
         index.cell_offsets.push(0);
         index.cell_vertex_offsets.push(0);
+        index.cell_face_local_offsets.push(0);
         for (handle, cell) in mesh.cells() {
             let c = index.cell_handles.len() as u32;
             index.cell_of.insert(handle, c);
@@ -118,6 +123,21 @@ impl MeshIndex {
             vertices.sort_unstable();
             let unique = dedup_sorted(vertices);
             index.cell_vertex_ids.truncate(first_vertex + unique);
+            let first_face = *index.cell_offsets.last().expect("starts with 0") as usize;
+            for &f in &index.cell_face_ids[first_face..] {
+                let (start, end) = (
+                    index.face_offsets[f as usize] as usize,
+                    index.face_offsets[f as usize + 1] as usize,
+                );
+                let unique_vertices = &index.cell_vertex_ids[first_vertex..];
+                for v in &index.face_vertex_ids[start..end] {
+                    let k = unique_vertices.binary_search(v).expect("collected above");
+                    index.cell_face_local_ids.push(k as u32);
+                }
+            }
+            index
+                .cell_face_local_offsets
+                .push(index.cell_face_local_ids.len() as u32);
             index.cell_offsets.push(index.cell_face_ids.len() as u32);
             index
                 .cell_vertex_offsets
@@ -157,6 +177,14 @@ impl MeshIndex {
     pub fn cell_vertices(&self, c: usize) -> &[u32] {
         &self.cell_vertex_ids
             [self.cell_vertex_offsets[c] as usize..self.cell_vertex_offsets[c + 1] as usize]
+    }
+
+    /// The vertices of cell `c`'s faces, face after face in [`Self::cell_faces`] order and each
+    /// in its own order, as positions in [`Self::cell_vertices`]`(c)`.
+    pub fn cell_face_local_vertices(&self, c: usize) -> &[u32] {
+        let range =
+            self.cell_face_local_offsets[c] as usize..self.cell_face_local_offsets[c + 1] as usize;
+        &self.cell_face_local_ids[range]
     }
 
     /// Number of cells sharing face `f` (1 on the free boundary, 2 inside).
