@@ -26,6 +26,8 @@ pub mod force;
 pub mod generator;
 /// Geometry kernels with exact gradients.
 pub mod geometry;
+/// Conjugate gradients on Gram systems, preconditioned by a nearby factor.
+pub mod gram_cg;
 /// The constrained Hessian as a matrix-free operator (finite differences of exact gradients).
 pub mod hessian;
 /// The Newton (KKT) system with an assembled Hessian, by sparse LDLᵀ.

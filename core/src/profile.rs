@@ -83,6 +83,12 @@ pub struct Profile {
     pub factorize: Timer,
     /// Residual-only constraint evaluations (the chord steps of restorations).
     pub residuals: Timer,
+    /// Gram assemblies for iterative solves (no factorisation), wherever they ran.
+    pub assemble: Timer,
+    /// Gram solves by Jacobi-preconditioned conjugate gradients, wherever they ran.
+    pub cg_solves: Timer,
+    /// Conjugate-gradient iterations of those solves, in all.
+    pub cg_iterations: usize,
 }
 
 impl Profile {
@@ -96,6 +102,9 @@ impl Profile {
             rows: self.rows.since(&earlier.rows),
             factorize: self.factorize.since(&earlier.factorize),
             residuals: self.residuals.since(&earlier.residuals),
+            assemble: self.assemble.since(&earlier.assemble),
+            cg_solves: self.cg_solves.since(&earlier.cg_solves),
+            cg_iterations: self.cg_iterations - earlier.cg_iterations,
         }
     }
 }

@@ -38,7 +38,7 @@ struct AssemblyPlan {
     group_entries: Vec<usize>,
     /// Products of merged coefficients: (group a, group b, slot in `values`).
     products: Vec<(u32, u32, u32)>,
-    symbolic_matrix: faer::sparse::SymbolicSparseColMat<usize>,
+    symbolic_matrix: Arc<faer::sparse::SymbolicSparseColMat<usize>>,
     symbolic: Arc<SymbolicCholesky<usize>>,
     value_count: usize,
 }
@@ -177,20 +177,61 @@ impl AssemblyPlan {
             group_offsets,
             group_entries,
             products,
-            symbolic_matrix,
+            symbolic_matrix: Arc::new(symbolic_matrix),
             symbolic,
             value_count,
         })
     }
 }
 
-impl GramSolver {
-    /// Assembles and factorises G = J Jᵀ for `rows`.
-    pub fn factorize(&mut self, rows: &ConstraintRows) -> Result<GramFactor, Diagnosis> {
-        let n = rows.len();
-        if n == 0 {
-            return Ok(GramFactor { llt: None, size: 0 });
+/// An assembled Gram matrix G = J Jᵀ: its lower triangle in compressed columns (the pattern
+/// shared with the assembly plan), for matrix–vector products.
+#[derive(Clone)]
+pub struct GramMatrix {
+    pattern: Arc<faer::sparse::SymbolicSparseColMat<usize>>,
+    values: Arc<Vec<f64>>,
+}
+
+impl GramMatrix {
+    /// The order of the matrix (its number of constraint rows).
+    pub fn size(&self) -> usize {
+        self.pattern.ncols()
+    }
+
+    /// y = G x, from the lower triangle (each off-diagonal entry used for both of its places),
+    /// column by column: a fixed order, the same bits for any thread count.
+    pub fn times(&self, x: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        for (j, &xj) in x.iter().enumerate() {
+            let mut column_sum = 0.0;
+            let range = col_ptr[j]..col_ptr[j + 1];
+            for (&i, &a) in row_idx[range.clone()].iter().zip(&self.values[range]) {
+                y[i] += a * xj;
+                if i != j {
+                    column_sum += a * x[i];
+                }
+            }
+            y[j] += column_sum;
         }
+    }
+
+    /// The diagonal of G.
+    pub fn diagonal(&self) -> Vec<f64> {
+        let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        (0..self.size())
+            .map(|j| {
+                (col_ptr[j]..col_ptr[j + 1])
+                    .find(|&k| row_idx[k] == j)
+                    .map_or(0.0, |k| self.values[k])
+            })
+            .collect()
+    }
+}
+
+impl GramSolver {
+    /// Assembles G = J Jᵀ for `rows` (no factorisation).
+    pub fn assemble(&mut self, rows: &ConstraintRows) -> Result<GramMatrix, Diagnosis> {
         if self.plan.as_ref().is_none_or(|p| !p.fits(rows)) {
             self.plan = Some(AssemblyPlan::new(rows, signature(rows))?);
         }
@@ -217,8 +258,22 @@ impl GramSolver {
         for &(a, b, slot) in &plan.products {
             values[slot as usize] += merged[a as usize].dot(&merged[b as usize]);
         }
-        let matrix = faer::sparse::SparseColMatRef::new(plan.symbolic_matrix.as_ref(), &values);
-        let symbolic = &plan.symbolic;
+        Ok(GramMatrix {
+            pattern: Arc::clone(&plan.symbolic_matrix),
+            values: Arc::new(values),
+        })
+    }
+
+    /// Assembles and factorises G = J Jᵀ for `rows`.
+    pub fn factorize(&mut self, rows: &ConstraintRows) -> Result<GramFactor, Diagnosis> {
+        let n = rows.len();
+        if n == 0 {
+            return Ok(GramFactor { llt: None, size: 0 });
+        }
+        let gram = self.assemble(rows)?;
+        let symbolic = &self.plan.as_ref().expect("assembled above").symbolic;
+        let matrix =
+            faer::sparse::SparseColMatRef::new(gram.pattern.as_ref().as_ref(), &gram.values);
         let mut factor = vec![0.0; symbolic.len_val()];
         let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
         symbolic

@@ -11,7 +11,7 @@ use std::ops::Range;
 use nalgebra::Vector3;
 
 use crate::constraint::ConstraintRows;
-use crate::projection::GramFactor;
+use crate::projection::{GramFactor, GramMatrix};
 
 /// Rows at `positions`, with their factorised Gram matrix once one was needed.
 #[derive(Default)]
@@ -24,17 +24,37 @@ pub(crate) struct RowsCache {
     pub(crate) ranges: Vec<Range<usize>>,
     /// The Gram factor of `rows`, if computed.
     pub(crate) factor: Option<GramFactor>,
+    /// The assembled Gram matrix of `rows`, if computed (for iterative solves).
+    pub(crate) gram: Option<GramMatrix>,
     /// The rows and Gram factor of the last configuration factorised (this or an earlier
     /// one): the chord steps of a restoration reuse them.
     pub(crate) warm: Option<Warm>,
 }
 
-/// The rows and Gram factor at one earlier configuration.
+/// The rows and Gram matrix at one earlier configuration.
 pub(crate) struct Warm {
     /// The rows there.
     pub(crate) rows: ConstraintRows,
-    /// Their factorised Gram matrix.
-    pub(crate) factor: GramFactor,
+    /// Their Gram matrix, factorised or assembled.
+    pub(crate) gram: WarmGram,
+}
+
+/// How the Gram matrix of a [`Warm`] state is kept.
+pub(crate) enum WarmGram {
+    /// Its Cholesky factor (direct solves).
+    Factor(GramFactor),
+    /// The assembled matrix (conjugate-gradient solves).
+    Matrix(GramMatrix),
+}
+
+impl WarmGram {
+    /// The order of the matrix.
+    pub(crate) fn size(&self) -> usize {
+        match self {
+            WarmGram::Factor(f) => f.size(),
+            WarmGram::Matrix(m) => m.size(),
+        }
+    }
 }
 
 impl RowsCache {
@@ -42,6 +62,7 @@ impl RowsCache {
     pub(crate) fn clear(&mut self) {
         self.valid = false;
         self.factor = None;
+        self.gram = None;
         self.warm = None;
     }
 
@@ -63,6 +84,7 @@ impl RowsCache {
     ) -> (&mut ConstraintRows, &mut Vec<Range<usize>>) {
         self.valid = false;
         self.factor = None;
+        self.gram = None;
         self.positions.clear();
         self.positions.extend_from_slice(x);
         self.rows.clear();

@@ -10,11 +10,12 @@ use nalgebra::Vector3;
 use crate::constraint::{Constraint, ConstraintRows};
 use crate::error::{ConfigError, Diagnosis};
 use crate::force::{Configuration, Force};
+use crate::gram_cg::solve_jacobi_cg;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
 use crate::profile::{AtomicTimer, Profile};
-use crate::projection::{project_onto_tangent, GramSolver, TangentProjector};
-use crate::rows_cache::{RowsCache, Warm};
+use crate::projection::{GramMatrix, GramSolver, TangentProjector};
+use crate::rows_cache::{RowsCache, Warm, WarmGram};
 
 /// Restoration onto the constraint manifold (`System::restore`).
 mod restore;
@@ -22,6 +23,36 @@ mod restore;
 type V3 = Vector3<f64>;
 
 mod lagrangian_hessian;
+
+/// Relative residual |Jf − Gλ| / |Jf| to which a projection's multipliers are solved. That
+/// residual is J applied to the projected field, i.e. the normal component a projection leaves:
+/// at 1e-14 of |J f| it sits at the round-off of a direct solve.
+const PROJECTION_TOLERANCE: f64 = 1e-14;
+
+/// Relative residual of the iterative solves of a restoration's chord steps: each chord step
+/// must contract |g| by a factor 30 or more (this allows up to 1e5), and the Newton phase
+/// confirms the result with the rows at the final state.
+const WARM_SOLVE_TOLERANCE: f64 = 1e-5;
+
+/// Most conjugate-gradient iterations of one iterative Gram solve before G is factorised
+/// instead (Jacobi-CG takes 36–38 to 1e-14 on shells of 1442 and 5292 cells).
+const MAX_CG_ITERATIONS: usize = 200;
+
+/// From this many constraint rows on, Gram systems are solved by conjugate gradients on the
+/// assembled matrix instead of a fresh Cholesky factorisation at every new state. Measured with
+/// `epivm bench relax` (L-BFGS, side by side): per iteration 12–15 % cheaper from the (12,0)
+/// shell (1442 rows) to the (32,0) one (10 242); slower at the (8,0) shell's 642 rows, where a
+/// factorisation is cheap.
+pub const ITERATIVE_GRAM_ROWS: usize = 1000;
+
+/// One Jacobi-CG solve, counted in `profile`; whether it converged.
+fn cg_solve(profile: &mut Profile, gram: &GramMatrix, rhs: &mut [f64], tolerance: f64) -> bool {
+    let clock = Instant::now();
+    let outcome = solve_jacobi_cg(gram, rhs, tolerance, MAX_CG_ITERATIONS);
+    profile.cg_solves.add(clock);
+    profile.cg_iterations += outcome.iterations;
+    outcome.converged
+}
 
 /// Energy, its split by force, and the total gradient at one configuration.
 #[derive(Clone, Debug)]
@@ -62,6 +93,8 @@ pub struct System {
     /// `energy_timer`, which `&self` can update).
     profile: Profile,
     energy_timer: AtomicTimer,
+    /// Gram systems of this many rows or more are solved iteratively ([`ITERATIVE_GRAM_ROWS`]).
+    iterative_gram_rows: usize,
 }
 
 impl System {
@@ -80,6 +113,7 @@ impl System {
             gradient_evaluations: 0,
             profile: Profile::default(),
             energy_timer: AtomicTimer::default(),
+            iterative_gram_rows: ITERATIVE_GRAM_ROWS,
         }
     }
 
@@ -169,6 +203,14 @@ impl System {
         let energy = self.forces.iter().map(|f| f.energy(&config)).sum();
         self.energy_timer.add(clock);
         energy
+    }
+
+    /// Solves Gram systems of `rows` constraint rows or more by conjugate gradients (default
+    /// [`ITERATIVE_GRAM_ROWS`]; 0: always, `usize::MAX`: never), for tests and benchmarks that
+    /// compare the two ways. Results agree to round-off either way, not bitwise.
+    pub fn set_iterative_gram_rows(&mut self, rows: usize) {
+        self.iterative_gram_rows = rows;
+        self.cache.clear();
     }
 
     /// The wall time and calls of each operation so far.
@@ -266,7 +308,7 @@ impl System {
             let factor = self.gram.factorize(&self.cache.rows)?;
             self.cache.warm = Some(Warm {
                 rows: self.cache.rows.clone(),
-                factor: factor.clone(),
+                gram: WarmGram::Factor(factor.clone()),
             });
             self.cache.factor = Some(factor);
             self.profile.factorize.add(clock);
@@ -274,13 +316,94 @@ impl System {
         Ok(())
     }
 
+    /// Solves G λ = `rhs` in place for the Gram matrix of the rows at `x` (which the cache must
+    /// hold), to `tolerance` relative to |rhs|: with the exact factor if there is one; for a
+    /// large system by conjugate gradients on the assembled G; else, or when those fail, by
+    /// factorising G at `x`. Which way is taken depends only on the states the run went
+    /// through (deterministic, independent of the thread count).
+    fn solve_gram(&mut self, x: &[V3], rhs: &mut [f64], tolerance: f64) -> Result<(), Diagnosis> {
+        debug_assert!(self.cache.holds(x));
+        if let Some(factor) = &self.cache.factor {
+            factor.solve(rhs);
+            return Ok(());
+        }
+        if rhs.len() >= self.iterative_gram_rows {
+            if self.cache.gram.is_none() {
+                let clock = Instant::now();
+                let gram = self.gram.assemble(&self.cache.rows)?;
+                self.cache.warm = Some(Warm {
+                    rows: self.cache.rows.clone(),
+                    gram: WarmGram::Matrix(gram.clone()),
+                });
+                self.cache.gram = Some(gram);
+                self.profile.assemble.add(clock);
+            }
+            let gram = self.cache.gram.as_ref().expect("assembled above");
+            let mut lambda = rhs.to_vec();
+            if cg_solve(&mut self.profile, gram, &mut lambda, tolerance) {
+                rhs.copy_from_slice(&lambda);
+                return Ok(());
+            }
+        }
+        self.cache_factor(x)?;
+        self.cache.factor.as_ref().expect("cached above").solve(rhs);
+        Ok(())
+    }
+
+    /// Solves with the last warm state's Gram matrix (chord steps of a restoration): directly
+    /// with its factor, or by conjugate gradients to [`WARM_SOLVE_TOLERANCE`]. `false` when
+    /// there is no warm state of this order or its solve did not converge.
+    fn solve_warm(&mut self, rhs: &mut [f64]) -> bool {
+        let Some(warm) = self
+            .cache
+            .warm
+            .as_ref()
+            .filter(|w| w.gram.size() == rhs.len())
+        else {
+            return false;
+        };
+        match &warm.gram {
+            WarmGram::Factor(factor) => {
+                factor.solve(rhs);
+                true
+            }
+            WarmGram::Matrix(gram) => {
+                let mut lambda = rhs.to_vec();
+                let solved = cg_solve(&mut self.profile, gram, &mut lambda, WARM_SOLVE_TOLERANCE);
+                if solved {
+                    rhs.copy_from_slice(&lambda);
+                }
+                solved
+            }
+        }
+    }
+
     /// Projects `field` onto the tangent space of the constraints at `x`.
     pub fn project(&mut self, x: &[V3], field: &mut [V3]) -> Result<(), Diagnosis> {
+        self.project_to(x, field, PROJECTION_TOLERANCE)
+    }
+
+    /// [`Self::project`] leaving a normal component of at most about `tolerance` relative to
+    /// the one removed, where an iterative solve is used (a direct one removes it to round-off).
+    /// For a search direction that a restoration follows anyway: its normal part only adds to
+    /// the constraint residual the restoration removes, and the descent test g·d with a tangent
+    /// g does not see it.
+    pub fn project_to(
+        &mut self,
+        x: &[V3],
+        field: &mut [V3],
+        tolerance: f64,
+    ) -> Result<(), Diagnosis> {
         let clock = Instant::now();
-        let result = self.cache_factor(x).map(|()| {
-            let factor = self.cache.factor.as_ref().expect("cached above");
-            project_onto_tangent(&self.cache.rows, factor, field);
-        });
+        self.cache_rows(x);
+        let mut result = Ok(());
+        if !self.cache.rows.is_empty() {
+            let mut lambda = self.cache.rows.apply(field);
+            result = self.solve_gram(x, &mut lambda, tolerance);
+            if result.is_ok() {
+                self.cache.rows.add_transpose(&lambda, -1.0, field);
+            }
+        }
         self.profile.project.add(clock);
         result
     }

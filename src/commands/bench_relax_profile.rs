@@ -36,7 +36,7 @@ pub struct Profiled<'a> {
 }
 
 /// CSV header of `relax_profile.csv`.
-pub const HEADER: &str = "problem,solver,steps,wall_seconds,kernel_ms,iteration_ms,iteration_over_kernel,evaluate_ms,projection_ms,restore_ms,line_search_ms,other_ms,gradients_per_iteration,rows_per_iteration,factorizations_per_iteration,energies_per_iteration,residual_evaluations_per_iteration,kernel_in_run_ms,iteration_over_kernel_in_run,rows_ms,factorization_ms,residuals_ms";
+pub const HEADER: &str = "problem,solver,steps,wall_seconds,kernel_ms,iteration_ms,iteration_over_kernel,evaluate_ms,projection_ms,restore_ms,line_search_ms,other_ms,gradients_per_iteration,rows_per_iteration,factorizations_per_iteration,energies_per_iteration,residual_evaluations_per_iteration,kernel_in_run_ms,iteration_over_kernel_in_run,rows_ms,factorization_ms,residuals_ms,cg_solves_per_iteration,cg_iterations_per_solve,cg_solve_ms,assembly_ms";
 
 /// Seconds per call of a timer (0 without calls).
 fn per_call(t: &epivm_core::profile::Timer) -> f64 {
@@ -55,7 +55,7 @@ pub fn print(problem: &str, kernel: f64, runs: &[Profiled], csv: &mut Vec<String
         "{problem}: per iteration [ms] (kernel call = energy + gradient + constraint rows: {:.3} ms timed alone; \"in run\": at its cost during the run)",
         kernel * 1e3
     );
-    println!("solver            steps  iteration  ×kernel  kernel in run  ×in run | evaluate  projection  restore  line search  other | rows  factorisation  residuals [ms each] | gradients  rows  factorisations  energies  residuals [per iteration]");
+    println!("solver            steps  iteration  ×kernel  kernel in run  ×in run | evaluate  projection  restore  line search  other | rows  factorisation  residuals [ms each] | gradients  rows  factorisations  energies  residuals [per iteration] | CG solves/it  CG its/solve  ms/solve  assembly [ms each]");
     for run in runs {
         let n = run.steps.max(1) as f64;
         let p = &run.profile;
@@ -69,8 +69,10 @@ pub fn print(problem: &str, kernel: f64, runs: &[Profiled], csv: &mut Vec<String
         let ratio_in_run = iteration / in_run;
         let count = |c: usize| c as f64 / n;
         let each = |t: &epivm_core::profile::Timer| per_call(t) * 1e3;
+        let solves = p.cg_solves.calls.max(1) as f64;
+        let cg_per_solve = p.cg_iterations as f64 / solves;
         println!(
-            "{:<17} {:>5} {iteration:>10.3} {ratio:>8.2} {in_run:>14.3} {ratio_in_run:>8.2} | {:>8.3} {:>11.3} {:>8.3} {:>12.3} {other:>6.3} | {:>5.3} {:>14.3} {:>10.3} | {:>9.2} {:>5.2} {:>15.2} {:>9.2} {:>10.2}",
+            "{:<17} {:>5} {iteration:>10.3} {ratio:>8.2} {in_run:>14.3} {ratio_in_run:>8.2} | {:>8.3} {:>11.3} {:>8.3} {:>12.3} {other:>6.3} | {:>5.3} {:>14.3} {:>10.3} | {:>9.2} {:>5.2} {:>15.2} {:>9.2} {:>10.2} | {:>12.2} {:>13.2} {:>8.3} {:>8.3}",
             run.solver,
             run.steps,
             per(p.evaluate.seconds),
@@ -85,9 +87,13 @@ pub fn print(problem: &str, kernel: f64, runs: &[Profiled], csv: &mut Vec<String
             count(p.factorize.calls),
             count(p.energy.calls),
             count(p.residuals.calls),
+            count(p.cg_solves.calls),
+            cg_per_solve,
+            each(&p.cg_solves),
+            each(&p.assemble),
         );
         csv.push(format!(
-            "{problem},{},{},{:.4},{:.4},{iteration:.4},{ratio:.3},{:.4},{:.4},{:.4},{:.4},{other:.4},{:.3},{:.3},{:.3},{:.3},{:.3},{in_run:.4},{ratio_in_run:.3},{:.4},{:.4},{:.4}",
+            "{problem},{},{},{:.4},{:.4},{iteration:.4},{ratio:.3},{:.4},{:.4},{:.4},{:.4},{other:.4},{:.3},{:.3},{:.3},{:.3},{:.3},{in_run:.4},{ratio_in_run:.3},{:.4},{:.4},{:.4},{:.3},{cg_per_solve:.3},{:.4},{:.4}",
             run.solver,
             run.steps,
             run.wall,
@@ -104,6 +110,9 @@ pub fn print(problem: &str, kernel: f64, runs: &[Profiled], csv: &mut Vec<String
             each(&p.rows),
             each(&p.factorize),
             each(&p.residuals),
+            count(p.cg_solves.calls),
+            each(&p.cg_solves),
+            each(&p.assemble),
         ));
     }
 }

@@ -35,6 +35,10 @@ const CHORD_START: f64 = 1e-4;
 /// too; a slower one hands over to Newton steps (whose contraction is quadratic).
 const CHORD_CONTRACTION: f64 = 1.0 / 30.0;
 
+/// Relative residual to which a Newton step's Gram system is solved: far below the 1e-3 or so
+/// by which a Newton step near the manifold contracts |g|, so the iteration stays quadratic.
+const NEWTON_SOLVE_TOLERANCE: f64 = 1e-10;
+
 /// How a restoration's residual-only phase ended.
 enum Chord {
     /// Not applicable or stopped early: the Newton phase starts afresh.
@@ -77,7 +81,6 @@ impl System {
         if self.cache.warm.is_none() || self.cache.holds(x) {
             return Ok(Chord::Handover);
         }
-        let mut converged_once = false;
         let mut before: Option<f64> = None;
         for _ in 0..MAX_CHORD_ITERATIONS {
             let clock = Instant::now();
@@ -94,11 +97,11 @@ impl System {
                     step,
                 });
             }
-            if worst.residual.abs() <= worst.tolerance {
-                if converged_once || worst.residual.abs() <= 1e-3 * worst.tolerance {
-                    return Ok(Chord::Converged);
-                }
-                converged_once = true;
+            // Within tolerance: one extra step, after which the Newton phase's rows at the
+            // final state confirm the residuals (evaluating them here too would be redundant).
+            let within = worst.residual.abs() <= worst.tolerance;
+            if within && worst.residual.abs() <= 1e-3 * worst.tolerance {
+                return Ok(Chord::Converged);
             }
             let largest = g.iter().fold(0.0, |m: f64, r| m.max(r.abs()));
             let stalled = match before {
@@ -108,8 +111,14 @@ impl System {
             if stalled {
                 return Ok(Chord::Handover);
             }
-            warm.factor.solve(&mut g);
+            if !self.solve_warm(&mut g) {
+                return Ok(Chord::Handover);
+            }
+            let warm = self.cache.warm.as_ref().expect("solved with it");
             warm.rows.add_transpose(&g, -1.0, x);
+            if within {
+                return Ok(Chord::Converged);
+            }
             before = Some(largest);
         }
         Ok(Chord::Handover)
@@ -147,20 +156,18 @@ impl System {
             }
             let largest = rows.residuals.iter().fold(0.0, |m: f64, r| m.max(r.abs()));
             let stalled = before_chord.is_some_and(|b| largest > CHORD_CONTRACTION * b);
-            let warm = self.cache.warm.as_ref();
-            let warm = warm.filter(|w| w.factor.size() == rows.len());
             let mut lambda = rows.residuals.clone();
-            match warm {
+            let chord = self.cache.factor.is_none() && !stalled && largest <= CHORD_START;
+            match chord && self.solve_warm(&mut lambda) {
                 // Far from the manifold (|g| > CHORD_START, e.g. after a topology change) the
-                // last factor's rows are a poor model: exact Newton steps only, as before.
-                Some(warm) if self.cache.factor.is_none() && !stalled && largest <= CHORD_START => {
-                    warm.factor.solve(&mut lambda);
+                // last state's Gram matrix is a poor model: exact Newton steps only, as before.
+                true => {
                     before_chord = Some(largest);
                 }
-                _ => {
-                    self.cache_factor(x)?;
-                    let factor = self.cache.factor.as_ref().expect("cached above");
-                    factor.solve(&mut lambda);
+                // A Newton step: G at x solved to well below the step's own contraction.
+                false => {
+                    lambda.copy_from_slice(&self.cache.rows.residuals);
+                    self.solve_gram(x, &mut lambda, NEWTON_SOLVE_TOLERANCE)?;
                     before_chord = None;
                 }
             }

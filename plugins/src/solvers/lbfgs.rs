@@ -24,6 +24,10 @@ use super::step_check::restore_and_check;
 
 type V3 = Vector3<f64>;
 
+/// Relative accuracy of the search direction's projection (when iterative): the restoration
+/// that follows the step removes what normal component is left.
+const DIRECTION_TOLERANCE: f64 = 1e-6;
+
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct LbfgsParams {
@@ -265,7 +269,7 @@ impl Solver for Lbfgs {
             let current = self.current.as_ref().expect("initialize() runs first");
             let g: Vec<V3> = current.force.iter().map(|f| -f).collect();
             let mut d = self.direction(&g);
-            system.project(&state.positions, &mut d)?;
+            system.project_to(&state.positions, &mut d, DIRECTION_TOLERANCE)?;
             let descent = dot(&g, &d) < 0.0 && d.iter().all(|v| v.iter().all(|c| c.is_finite()));
             if !descent {
                 self.pairs.clear();
