@@ -3,7 +3,9 @@
 //! Projection of a vector field f onto the tangent space of {g = 0} is f − Jᵀλ with Gλ = Jf;
 //! restoring g = 0 is the minimum-norm Newton iteration x ← x − JᵀG⁻¹g. G is SPD and as sparse
 //! as the cell adjacency; it is factorised by faer's sparse Cholesky, reusing the symbolic
-//! factorisation while the sparsity pattern is unchanged.
+//! factorisation while the sparsity pattern is unchanged, or only assembled
+//! ([`GramSolver::assemble`]) for the conjugate-gradient solves of large systems
+//! (`crate::gram_cg`).
 //!
 //! The numeric factorisation and the solves are sequential (`Par::Seq`, passed explicitly, so no
 //! process-wide faer setting is needed): the kernels already use the threads, and a parallel

@@ -13,7 +13,7 @@ use nalgebra::Vector3;
 use crate::constraint::ConstraintRows;
 use crate::projection::{GramFactor, GramMatrix};
 
-/// Rows at `positions`, with their factorised Gram matrix once one was needed.
+/// Rows at `positions`, with their Gram matrix (factorised or assembled) once one was needed.
 #[derive(Default)]
 pub(crate) struct RowsCache {
     valid: bool,
@@ -26,8 +26,8 @@ pub(crate) struct RowsCache {
     pub(crate) factor: Option<GramFactor>,
     /// The assembled Gram matrix of `rows`, if computed (for iterative solves).
     pub(crate) gram: Option<GramMatrix>,
-    /// The rows and Gram factor of the last configuration factorised (this or an earlier
-    /// one): the chord steps of a restoration reuse them.
+    /// The rows and Gram matrix of the last configuration where G was factorised or assembled
+    /// (this or an earlier one): the chord steps of a restoration reuse them.
     pub(crate) warm: Option<Warm>,
 }
 

@@ -1,18 +1,20 @@
 //! Restoration onto the constraint manifold g(x) = 0 after a step.
 //!
 //! Two phases. A step from a restored state x₀ to x = x₀ + a·d along a tangent direction leaves
-//! a residual of second order in a·d, and the rows (J) and Gram factor (G = J Jᵀ) of the last
-//! factorised state (x₀, or the last rejected trial) describe the manifold near x almost exactly.
+//! a residual of second order in a·d, and the rows (J) and Gram matrix (G = J Jᵀ) of the last
+//! state where G was factorised or assembled (x₀, or the last rejected trial) describe the
+//! manifold near x almost exactly.
 //! Phase 1 therefore takes chord steps x ← x − J₀ᵀ G₀⁻¹ g(x) that need only the residuals g(x)
 //! (the constraints' cheap [`Constraint::residuals`](crate::constraint::Constraint::residuals)),
 //! while each contracts |g| by [`CHORD_CONTRACTION`] or more. Phase 2 is the minimum-norm Newton
 //! iteration x ← x − Jᵀ G⁻¹ g with the rows at x, which also confirms the result with the full
 //! rows at the final state (cached for the projection that follows). Its steps reuse the last
-//! factor too while that contracts |g| fast enough, and factorise G at x otherwise.
+//! state's G too while that contracts |g| fast enough, and solve with G at x otherwise (a
+//! factorisation, or conjugate gradients for a large system: `System::solve_gram`).
 //!
 //! Either way the iteration stops only once every residual is within its tolerance, after one
 //! extra step (or at 1e-3 of the tolerance): the exactness of the constraints is not traded.
-//! Which factor a step uses depends only on the states the run went through, so a run is
+//! Which matrix a step uses depends only on the states the run went through, so a run is
 //! deterministic and independent of the thread count.
 
 use std::time::Instant;
@@ -158,18 +160,15 @@ impl System {
             let stalled = before_chord.is_some_and(|b| largest > CHORD_CONTRACTION * b);
             let mut lambda = rows.residuals.clone();
             let chord = self.cache.factor.is_none() && !stalled && largest <= CHORD_START;
-            match chord && self.solve_warm(&mut lambda) {
-                // Far from the manifold (|g| > CHORD_START, e.g. after a topology change) the
-                // last state's Gram matrix is a poor model: exact Newton steps only, as before.
-                true => {
-                    before_chord = Some(largest);
-                }
+            // Far from the manifold (|g| > CHORD_START, e.g. after a topology change) the last
+            // state's Gram matrix is a poor model: exact Newton steps only, as before.
+            if chord && self.solve_warm(&mut lambda) {
+                before_chord = Some(largest);
+            } else {
                 // A Newton step: G at x solved to well below the step's own contraction.
-                false => {
-                    lambda.copy_from_slice(&self.cache.rows.residuals);
-                    self.solve_gram(x, &mut lambda, NEWTON_SOLVE_TOLERANCE)?;
-                    before_chord = None;
-                }
+                lambda.copy_from_slice(&self.cache.rows.residuals);
+                self.solve_gram(x, &mut lambda, NEWTON_SOLVE_TOLERANCE)?;
+                before_chord = None;
             }
             self.cache.rows.add_transpose(&lambda, -1.0, x);
         }

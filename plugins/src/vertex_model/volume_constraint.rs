@@ -2,7 +2,8 @@
 //!
 //! One constraint row per cell, g_c = V_c − V_c⁰ with gradient ∇V_c. Core projects forces onto
 //! the subspace orthogonal to all ∇V_c (sparse SPD Gram system, cells × cells, solved by sparse
-//! Cholesky) and removes volume drift by Newton steps along the gradients (paper, supplement IV).
+//! Cholesky, or from 1000 rows by conjugate gradients) and removes volume drift by Newton steps
+//! along the gradients (paper, supplement IV).
 
 use epivm_core::geometry::face_hessian::volume_term_hessian;
 use epivm_core::geometry::{cell_volume, cell_volume_with_gradient};
