@@ -10,12 +10,11 @@ use nalgebra::Vector3;
 use crate::constraint::{Constraint, ConstraintRows};
 use crate::error::{ConfigError, Diagnosis};
 use crate::force::{Configuration, Force};
-use crate::gram_cg::solve_jacobi_cg;
 use crate::mesh::MeshIndex;
 use crate::population::Population;
 use crate::profile::{AtomicTimer, Profile};
-use crate::projection::{GramMatrix, GramSolver, TangentProjector};
-use crate::rows_cache::{RowsCache, Warm, WarmGram};
+use crate::projection::{GramSolver, TangentProjector};
+use crate::rows_cache::RowsCache;
 
 /// Restoration onto the constraint manifold (`System::restore`).
 mod restore;
@@ -24,35 +23,10 @@ type V3 = Vector3<f64>;
 
 mod lagrangian_hessian;
 
-/// Relative residual |Jf − Gλ| / |Jf| to which a projection's multipliers are solved. That
-/// residual is J applied to the projected field, i.e. the normal component a projection leaves:
-/// at 1e-14 of |J f| it sits at the round-off of a direct solve.
-const PROJECTION_TOLERANCE: f64 = 1e-14;
-
-/// Relative residual of the iterative solves of a restoration's chord steps: each chord step
-/// must contract |g| by a factor 30 or more (this allows up to 1e5), and the Newton phase
-/// confirms the result with the rows at the final state.
-const WARM_SOLVE_TOLERANCE: f64 = 1e-5;
-
-/// Most conjugate-gradient iterations of one iterative Gram solve before G is factorised
-/// instead (Jacobi-CG takes 36–38 to 1e-14 on shells of 1442 and 5292 cells).
-const MAX_CG_ITERATIONS: usize = 200;
-
-/// From this many constraint rows on, Gram systems are solved by conjugate gradients on the
-/// assembled matrix instead of a fresh Cholesky factorisation at every new state. Measured with
-/// `epivm bench relax` (L-BFGS, side by side): per iteration 12–15 % cheaper from the (12,0)
-/// shell (1442 rows) to the (32,0) one (10 242); slower at the (8,0) shell's 642 rows, where a
-/// factorisation is cheap.
-pub const ITERATIVE_GRAM_ROWS: usize = 1000;
-
-/// One Jacobi-CG solve, counted in `profile`; whether it converged.
-fn cg_solve(profile: &mut Profile, gram: &GramMatrix, rhs: &mut [f64], tolerance: f64) -> bool {
-    let clock = Instant::now();
-    let outcome = solve_jacobi_cg(gram, rhs, tolerance, MAX_CG_ITERATIONS);
-    profile.cg_solves.add(clock);
-    profile.cg_iterations += outcome.iterations;
-    outcome.converged
-}
+/// Solving Gram systems: factorised, or by conjugate gradients for large ones.
+mod gram_solve;
+pub use gram_solve::ITERATIVE_GRAM_ROWS;
+use gram_solve::PROJECTION_TOLERANCE;
 
 /// Energy, its split by force, and the total gradient at one configuration.
 #[derive(Clone, Debug)]
@@ -298,84 +272,6 @@ impl System {
         }
         self.cache.validate();
         self.profile.rows.add(clock);
-    }
-
-    /// Makes the cache hold the rows at `x` and their factorised Gram matrix.
-    fn cache_factor(&mut self, x: &[V3]) -> Result<(), Diagnosis> {
-        self.cache_rows(x);
-        if self.cache.factor.is_none() {
-            let clock = Instant::now();
-            let factor = self.gram.factorize(&self.cache.rows)?;
-            self.cache.warm = Some(Warm {
-                rows: self.cache.rows.clone(),
-                gram: WarmGram::Factor(factor.clone()),
-            });
-            self.cache.factor = Some(factor);
-            self.profile.factorize.add(clock);
-        }
-        Ok(())
-    }
-
-    /// Solves G λ = `rhs` in place for the Gram matrix of the rows at `x` (which the cache must
-    /// hold), to `tolerance` relative to |rhs|: with the exact factor if there is one; for a
-    /// large system by conjugate gradients on the assembled G; else, or when those fail, by
-    /// factorising G at `x`. Which way is taken depends only on the states the run went
-    /// through (deterministic, independent of the thread count).
-    fn solve_gram(&mut self, x: &[V3], rhs: &mut [f64], tolerance: f64) -> Result<(), Diagnosis> {
-        debug_assert!(self.cache.holds(x));
-        if let Some(factor) = &self.cache.factor {
-            factor.solve(rhs);
-            return Ok(());
-        }
-        if rhs.len() >= self.iterative_gram_rows {
-            if self.cache.gram.is_none() {
-                let clock = Instant::now();
-                let gram = self.gram.assemble(&self.cache.rows)?;
-                self.cache.warm = Some(Warm {
-                    rows: self.cache.rows.clone(),
-                    gram: WarmGram::Matrix(gram.clone()),
-                });
-                self.cache.gram = Some(gram);
-                self.profile.assemble.add(clock);
-            }
-            let gram = self.cache.gram.as_ref().expect("assembled above");
-            let mut lambda = rhs.to_vec();
-            if cg_solve(&mut self.profile, gram, &mut lambda, tolerance) {
-                rhs.copy_from_slice(&lambda);
-                return Ok(());
-            }
-        }
-        self.cache_factor(x)?;
-        self.cache.factor.as_ref().expect("cached above").solve(rhs);
-        Ok(())
-    }
-
-    /// Solves with the last warm state's Gram matrix (chord steps of a restoration): directly
-    /// with its factor, or by conjugate gradients to [`WARM_SOLVE_TOLERANCE`]. `false` when
-    /// there is no warm state of this order or its solve did not converge.
-    fn solve_warm(&mut self, rhs: &mut [f64]) -> bool {
-        let Some(warm) = self
-            .cache
-            .warm
-            .as_ref()
-            .filter(|w| w.gram.size() == rhs.len())
-        else {
-            return false;
-        };
-        match &warm.gram {
-            WarmGram::Factor(factor) => {
-                factor.solve(rhs);
-                true
-            }
-            WarmGram::Matrix(gram) => {
-                let mut lambda = rhs.to_vec();
-                let solved = cg_solve(&mut self.profile, gram, &mut lambda, WARM_SOLVE_TOLERANCE);
-                if solved {
-                    rhs.copy_from_slice(&lambda);
-                }
-                solved
-            }
-        }
     }
 
     /// Projects `field` onto the tangent space of the constraints at `x`.
