@@ -22,7 +22,7 @@ use super::bench_relax_profile::{kernel_seconds, Profiled};
 /// Force targets of the table; 1e-7 is the speed-up comparison.
 const TARGETS: [f64; 4] = [1e-4, 1e-6, 1e-7, 1e-8];
 const REFERENCE: f64 = 1e-10;
-pub(super) const SOLVERS: [(&str, &str); 6] = [
+pub(super) const SOLVERS: [(&str, &str); 7] = [
     (
         "overdamped_euler",
         "(name: \"overdamped_euler\", params: (dt: 0.1))",
@@ -30,6 +30,11 @@ pub(super) const SOLVERS: [(&str, &str); 6] = [
     ("adaptive_euler", "(name: \"adaptive_euler\")"),
     ("fire", "(name: \"fire\")"),
     ("lbfgs", "(name: \"lbfgs\")"),
+    // L-BFGS with H₀ from the mesh's graph Laplacian.
+    (
+        "lbfgs_laplacian",
+        "(name: \"lbfgs\", params: (preconditioner: \"laplacian\"))",
+    ),
     // No eigen-analysis at the end: the table times the relaxation only.
     ("newton", "(name: \"newton\", params: (modes: 0))"),
     ("sparse_newton", "(name: \"sparse_newton\")"),

@@ -30,7 +30,7 @@ pub fn large(options: &BenchOptions, profile_csv: &mut Vec<String>) -> Result<()
         vec!["shell,cells,solver,target_force,converged,steps,gradient_evaluations,wall_seconds,reached_force,note".to_owned()];
     let shells: &[i64] = if options.huge { &[23, 32] } else { &[23] };
     for &h in shells {
-        let mut names = vec!["lbfgs", "newton"];
+        let mut names = vec!["lbfgs", "lbfgs_laplacian", "newton"];
         if h <= 23 {
             names.insert(0, "overdamped_euler");
         }
@@ -117,7 +117,7 @@ pub fn scaling(options: &BenchOptions) -> Result<(), EpivmError> {
     if options.huge {
         sizes.push(32);
     }
-    let names = ["lbfgs", "newton"];
+    let names = ["lbfgs", "lbfgs_laplacian", "newton"];
     let names = names
         .iter()
         .filter(|n| **n == "lbfgs" || options.runs_solver(n));

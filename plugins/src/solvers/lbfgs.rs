@@ -11,6 +11,14 @@
 //! gradient, which an accepted trial (most are: the unit step near convergence) then reuses.
 //! The first trial is a = 1, shortened so no vertex moves more than `max_step`. A failed search
 //! clears the memory and retries along −γg; failing that too stops the run.
+//!
+//! With `preconditioner: "laplacian"`, H₀ = γP⁻¹ with P the shifted graph Laplacian of the mesh
+//! ([`LaplacianPreconditioner`]), γ = sᵀy/yᵀP⁻¹y: the soft long-wavelength modes that make the
+//! plain solver's iteration count grow with the tissue are rescaled (on the (12,0) shell 51
+//! instead of 124 steps to max force 1e-7, on the (23,0) one 90 instead of 269). It is meant
+//! for relaxations at a fixed topology (static shapes, sweeps): its smooth first steps can
+//! carry a short edge past a T1 threshold's reach (in `plate_t1.ron` the four defects' edges
+//! collapse to a kink without a T1 and the run stalls where plain L-BFGS swaps them at step 2).
 
 use std::collections::VecDeque;
 
@@ -19,6 +27,7 @@ use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
 
+use super::laplacian_preconditioner::LaplacianPreconditioner;
 use super::measure::{axpy, difference, dot, require_below, Measured};
 use super::step_check::restore_and_check;
 
@@ -43,6 +52,23 @@ pub struct LbfgsParams {
     pub max_backtracks: usize,
     /// Energy rise, relative to max(|E|, 1), forgiven as round-off.
     pub energy_noise: f64,
+    /// H₀ of the two-loop recursion: γI (`"none"`) or γP⁻¹ with the mesh's graph Laplacian
+    /// P = L + `preconditioner_shift`·d̄·I (`"laplacian"`).
+    #[serde(deserialize_with = "epivm_core::params::named")]
+    pub preconditioner: LbfgsPreconditioner,
+    /// The Laplacian preconditioner's shift, relative to the mean vertex degree d̄.
+    pub preconditioner_shift: f64,
+}
+
+/// The initial inverse Hessian's shape (its scale γ comes from the newest curvature pair).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+// Variants without doc comments: schemars then lists the names as a plain string enum.
+pub enum LbfgsPreconditioner {
+    // H₀ = γI.
+    None,
+    // H₀ = γ(L + shift·d̄·I)⁻¹, L the Laplacian of the edge graph, d̄ its mean degree.
+    Laplacian,
 }
 
 impl Default for LbfgsParams {
@@ -54,6 +80,8 @@ impl Default for LbfgsParams {
             armijo: 1e-4,
             max_backtracks: 30,
             energy_noise: 1e-13,
+            preconditioner: LbfgsPreconditioner::None,
+            preconditioner_shift: 0.01,
         }
     }
 }
@@ -71,7 +99,8 @@ impl LbfgsParams {
         if self.max_backtracks == 0 {
             return Err(params.error("max_backtracks", "must be at least 1"));
         }
-        params.require_non_negative("energy_noise", self.energy_noise)
+        params.require_non_negative("energy_noise", self.energy_noise)?;
+        params.require_positive("preconditioner_shift", self.preconditioner_shift)
     }
 }
 
@@ -95,6 +124,7 @@ pub struct Lbfgs {
     pairs: VecDeque<Pair>,
     gamma: f64,
     current: Option<Measured>,
+    preconditioner: Option<LaplacianPreconditioner>,
 }
 
 impl Lbfgs {
@@ -104,7 +134,29 @@ impl Lbfgs {
             params,
             pairs: VecDeque::new(),
             current: None,
+            preconditioner: None,
         }
+    }
+
+    /// Applies P⁻¹ where there is a preconditioner.
+    fn precondition(&self, field: &mut [V3]) {
+        if let Some(p) = &self.preconditioner {
+            p.apply(field);
+        }
+    }
+
+    /// (Re)builds the preconditioner when asked for one and the topology has changed.
+    fn prepare_preconditioner(&mut self, system: &System) -> Result<(), Diagnosis> {
+        if self.params.preconditioner == LbfgsPreconditioner::Laplacian
+            && self
+                .preconditioner
+                .as_ref()
+                .is_none_or(|p| !p.fits(&system.index))
+        {
+            let shift = self.params.preconditioner_shift;
+            self.preconditioner = Some(LaplacianPreconditioner::new(&system.index, shift)?);
+        }
+        Ok(())
     }
 
     /// d = −H g by the two-loop recursion.
@@ -116,6 +168,7 @@ impl Lbfgs {
             axpy(&mut q, -ai, &pair.y);
             a.push(ai);
         }
+        self.precondition(&mut q);
         q.iter_mut().for_each(|v| *v *= -self.gamma);
         for (pair, ai) in self.pairs.iter().zip(a.into_iter().rev()) {
             let b = pair.rho * dot(&pair.y, &q);
@@ -128,7 +181,12 @@ impl Lbfgs {
     fn remember(&mut self, s: Vec<V3>, y: Vec<V3>) {
         let sy = dot(&s, &y);
         if sy > 0.0 {
-            self.gamma = sy / dot(&y, &y);
+            // γ = sᵀy / yᵀP⁻¹y: exact for a quadratic whose Hessian is a multiple of P. (The
+            // other Barzilai–Borwein scale, sᵀPs / sᵀy, saves this solve but took more steps
+            // and more time on the (23,0) shell.)
+            let mut hy = y.clone();
+            self.precondition(&mut hy);
+            self.gamma = sy / dot(&y, &hy);
             if self.pairs.len() == self.params.memory {
                 self.pairs.pop_front();
             }
@@ -239,6 +297,7 @@ impl Solver for Lbfgs {
         system: &mut System,
         state: &mut SolverState,
     ) -> Result<StepReport, Diagnosis> {
+        self.prepare_preconditioner(system)?;
         let current = Measured::at(system, &state.positions, state.step)?;
         let report = current.report(0.0, 0);
         self.current = Some(current);
@@ -274,6 +333,10 @@ impl Solver for Lbfgs {
             if !descent {
                 self.pairs.clear();
                 d = current.force.iter().map(|f| f * self.gamma).collect();
+                if self.preconditioner.is_some() {
+                    self.precondition(&mut d);
+                    system.project_to(&state.positions, &mut d, DIRECTION_TOLERANCE)?;
+                }
             }
             match self.search(system, &state.positions, &d, step, &mut rejected) {
                 Ok(Accepted { x, next, a }) => {
@@ -344,6 +407,17 @@ mod tests {
     }
 
     #[test]
+    fn laplacian_preconditioned_lbfgs_relaxes_a_3_0_shell_and_a_plate_to_the_euler_energy() {
+        let params = LbfgsParams {
+            preconditioner: LbfgsPreconditioner::Laplacian,
+            ..LbfgsParams::default()
+        };
+        for scene in [Scene::Shell, Scene::Plate] {
+            assert_matches_euler(scene, Box::new(Lbfgs::new(params.clone())), 10.0);
+        }
+    }
+
+    #[test]
     fn registered_with_defaults_and_invalid_parameters_name_the_field() {
         let params = Params::empty("solver.params");
         let solver = epivm_core::registry::build::<dyn Solver>("lbfgs", &params, "solver.name");
@@ -363,5 +437,9 @@ mod tests {
             "solver.params.max_backtracks"
         );
         assert_eq!(bad(|p| p.energy_noise = -1.0), "solver.params.energy_noise");
+        assert_eq!(
+            bad(|p| p.preconditioner_shift = 0.0),
+            "solver.params.preconditioner_shift"
+        );
     }
 }

@@ -4,6 +4,8 @@
 pub mod adaptive_euler;
 /// FIRE 2.0: inertial minimisation with projected velocities and step rejection.
 pub mod fire;
+/// A graph-Laplacian preconditioner (P = L + c·I, factorised once per topology).
+pub mod laplacian_preconditioner;
 /// Limited-memory BFGS on the constraint manifold with an Armijo search along retractions.
 pub mod lbfgs;
 /// The accepted state the minimisers keep, and vector-field dot products.

@@ -1,0 +1,184 @@
+//! A graph-Laplacian preconditioner for first-order minimisers: P = L + c·I, with L the
+//! Laplacian of the mesh's edge graph (every pair of consecutive vertices of a face loop, weight
+//! 1), applied to each Cartesian component alike.
+//!
+//! Why: the vertex model's stiffness couples neighbouring vertices like a membrane under tension
+//! (its Hessian has the Laplacian's structure, Γ times it roughly), so long-wavelength modes are
+//! soft by the square of their wavelength, and a first-order method needs more iterations the
+//! larger the tissue. P⁻¹ rescales those modes; the shift c (relative to the mean degree) keeps
+//! P positive definite and sets the wavelength beyond which modes are treated alike. P depends
+//! on the topology only: its sparse Cholesky factor is computed once per topology, and each
+//! application is two sparse triangular solves, sequential (the same bits for any thread
+//! count).
+
+use std::sync::Arc;
+
+use epivm_core::prelude::*;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
+use faer::sparse::SymbolicSparseColMat;
+use faer::{Conj, Par, Side};
+
+type V3 = Vector3<f64>;
+
+/// The Cholesky factor of P = L + c·I for one topology.
+pub struct LaplacianPreconditioner {
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    factor: Vec<f64>,
+    vertices: usize,
+    topology_version: u64,
+}
+
+impl LaplacianPreconditioner {
+    /// Factorises L + shift·d̄·I for the edge graph of `index` (d̄: the mean vertex degree).
+    pub fn new(index: &MeshIndex, shift: f64) -> Result<Self, Diagnosis> {
+        let n = index.vertex_count();
+        let mut edges: Vec<(u32, u32)> = Vec::new();
+        for f in 0..index.face_count() {
+            let loop_ = index.face_vertices(f);
+            for (k, &a) in loop_.iter().enumerate() {
+                let b = loop_[(k + 1) % loop_.len()];
+                edges.push((a.max(b), a.min(b)));
+            }
+        }
+        edges.sort_unstable();
+        edges.dedup();
+        let mut degree = vec![0.0f64; n];
+        for &(a, b) in &edges {
+            degree[a as usize] += 1.0;
+            degree[b as usize] += 1.0;
+        }
+        let mean_degree = degree.iter().sum::<f64>() / n.max(1) as f64;
+        // Lower triangle by columns: the diagonal, then each edge (row a > column b).
+        let mut columns: Vec<Vec<(usize, f64)>> = (0..n)
+            .map(|v| vec![(v, degree[v] + shift * mean_degree)])
+            .collect();
+        for &(a, b) in &edges {
+            columns[b as usize].push((a as usize, -1.0));
+        }
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        let mut values = Vec::new();
+        col_ptr.push(0);
+        for mut column in columns {
+            column.sort_unstable_by_key(|e| e.0);
+            row_idx.extend(column.iter().map(|e| e.0));
+            values.extend(column.iter().map(|e| e.1));
+            col_ptr.push(row_idx.len());
+        }
+        let singular = |e: &dyn std::fmt::Debug| {
+            Diagnosis::SingularConstraints(format!("Laplacian preconditioner: {e:?}"))
+        };
+        let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let symbolic = factorize_symbolic_cholesky(
+            pattern.as_ref(),
+            Side::Lower,
+            Default::default(),
+            Default::default(),
+        )
+        .map_err(|e| singular(&e))?;
+        let matrix = faer::sparse::SparseColMatRef::new(pattern.as_ref(), &values);
+        let mut factor = vec![0.0; symbolic.len_val()];
+        let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        symbolic
+            .factorize_numeric_llt(
+                &mut factor,
+                matrix,
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut MemBuffer::new(scratch)),
+                Default::default(),
+            )
+            .map_err(|e| singular(&e))?;
+        Ok(Self {
+            symbolic: Arc::new(symbolic),
+            factor,
+            vertices: n,
+            topology_version: index.topology_version,
+        })
+    }
+
+    /// Whether this factor was built for `index`'s topology.
+    pub fn fits(&self, index: &MeshIndex) -> bool {
+        self.topology_version == index.topology_version && self.vertices == index.vertex_count()
+    }
+
+    /// field ← P⁻¹ field, each component solved as one column of an n × 3 right-hand side.
+    pub fn apply(&self, field: &mut [V3]) {
+        let n = self.vertices;
+        let mut columns = vec![0.0; 3 * n];
+        for (v, value) in field.iter().enumerate() {
+            for c in 0..3 {
+                columns[c * n + v] = value[c];
+            }
+        }
+        let rhs = faer::MatMut::from_column_major_slice_mut(&mut columns, n, 3);
+        let scratch = self.symbolic.solve_in_place_scratch::<f64>(3, Par::Seq);
+        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            Par::Seq,
+            MemStack::new(&mut MemBuffer::new(scratch)),
+        );
+        for (v, value) in field.iter_mut().enumerate() {
+            for c in 0..3 {
+                value[c] = columns[c * n + v];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solvers::test_scenes::{build, Scene};
+
+    /// P x from the definition (degree + shift·d̄ on the diagonal, −1 per edge), independent of
+    /// the factorisation: the edges are collected here from the face loops again.
+    fn p_times(index: &MeshIndex, shift: f64, x: &[V3]) -> Vec<V3> {
+        let mut neighbours = vec![std::collections::BTreeSet::new(); index.vertex_count()];
+        for f in 0..index.face_count() {
+            let loop_ = index.face_vertices(f);
+            for (k, &a) in loop_.iter().enumerate() {
+                let b = loop_[(k + 1) % loop_.len()];
+                neighbours[a as usize].insert(b as usize);
+                neighbours[b as usize].insert(a as usize);
+            }
+        }
+        let mean_degree =
+            neighbours.iter().map(|n| n.len()).sum::<usize>() as f64 / index.vertex_count() as f64;
+        (0..x.len())
+            .map(|v| {
+                let diagonal = neighbours[v].len() as f64 + shift * mean_degree;
+                neighbours[v]
+                    .iter()
+                    .fold(x[v] * diagonal, |acc, &u| acc - x[u])
+            })
+            .collect()
+    }
+
+    /// apply() is P⁻¹: P (P⁻¹ r) = r to round-off, for a field with every wavelength in it, on
+    /// a shell (closed) and a plate (with boundary vertices of lower degree).
+    #[test]
+    fn apply_inverts_the_shifted_graph_laplacian_of_the_face_loops() {
+        for scene in [Scene::Shell, Scene::Plate] {
+            let (system, x) = build(scene);
+            let shift = 0.01;
+            let p = LaplacianPreconditioner::new(&system.index, shift).unwrap();
+            assert!(p.fits(&system.index));
+            let r: Vec<V3> = x
+                .iter()
+                .enumerate()
+                .map(|(v, y)| y + V3::new((v as f64).sin(), 1.0, (0.37 * v as f64).cos()))
+                .collect();
+            let mut z = r.clone();
+            p.apply(&mut z);
+            let back = p_times(&system.index, shift, &z);
+            let scale = max_norm(&r);
+            for (a, b) in back.iter().zip(&r) {
+                assert!((a - b).norm() < 1e-11 * scale, "{a} vs {b}");
+            }
+        }
+    }
+}
