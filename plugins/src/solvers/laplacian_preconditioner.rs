@@ -11,22 +11,30 @@
 //! application is two sparse triangular solves, sequential (the same bits for any thread
 //! count).
 
-use std::sync::Arc;
-
 use epivm_core::prelude::*;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholeskyRaw,
+};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::SymbolicSparseColMat;
-use faer::{Conj, Par, Side};
+use faer::{Par, Side};
 
 type V3 = Vector3<f64>;
 
-/// The Cholesky factor of P = L + c·I for one topology.
+/// The Cholesky factor L of P = L Lᵀ (in a fill-reducing order) for one topology.
 pub struct LaplacianPreconditioner {
-    symbolic: Arc<SymbolicCholesky<usize>>,
-    factor: Vec<f64>,
-    vertices: usize,
+    /// L by columns, each column's diagonal entry first.
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    values: Vec<f64>,
+    /// The order: row i of the permuted system is vertex `order[i]`.
+    order: Vec<usize>,
     topology_version: u64,
+}
+
+fn failed(e: impl std::fmt::Debug) -> Diagnosis {
+    Diagnosis::SingularConstraints(format!("Laplacian preconditioner: {e:?}"))
 }
 
 impl LaplacianPreconditioner {
@@ -66,17 +74,17 @@ impl LaplacianPreconditioner {
             values.extend(column.iter().map(|e| e.1));
             col_ptr.push(row_idx.len());
         }
-        let singular = |e: &dyn std::fmt::Debug| {
-            Diagnosis::SingularConstraints(format!("Laplacian preconditioner: {e:?}"))
-        };
         let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        let symbolic = factorize_symbolic_cholesky(
-            pattern.as_ref(),
-            Side::Lower,
-            Default::default(),
-            Default::default(),
-        )
-        .map_err(|e| singular(&e))?;
+        // Simplicial: the factor's columns are then plain compressed columns, which the solves
+        // below run through with all three components at once (faer's solves take one
+        // component per right-hand-side column).
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
+            ..Default::default()
+        };
+        let symbolic =
+            factorize_symbolic_cholesky(pattern.as_ref(), Side::Lower, Default::default(), params)
+                .map_err(failed)?;
         let matrix = faer::sparse::SparseColMatRef::new(pattern.as_ref(), &values);
         let mut factor = vec![0.0; symbolic.len_val()];
         let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
@@ -90,41 +98,58 @@ impl LaplacianPreconditioner {
                 MemStack::new(&mut MemBuffer::new(scratch)),
                 Default::default(),
             )
-            .map_err(|e| singular(&e))?;
+            .map_err(failed)?;
+        let SymbolicCholeskyRaw::Simplicial(simplicial) = symbolic.raw() else {
+            return Err(failed("not a simplicial factor"));
+        };
+        let l = simplicial.factor();
+        let col_ptr: Vec<usize> = l.col_ptr().to_vec();
+        let row_idx: Vec<usize> = l.row_idx().to_vec();
+        if (0..n).any(|j| row_idx.get(col_ptr[j]) != Some(&j)) {
+            return Err(failed(
+                "a column of the factor does not start at its diagonal",
+            ));
+        }
+        let order = match symbolic.perm() {
+            Some(perm) => perm.arrays().0.to_vec(),
+            None => (0..n).collect(),
+        };
         Ok(Self {
-            symbolic: Arc::new(symbolic),
-            factor,
-            vertices: n,
+            col_ptr,
+            row_idx,
+            values: factor,
+            order,
             topology_version: index.topology_version,
         })
     }
 
     /// Whether this factor was built for `index`'s topology.
     pub fn fits(&self, index: &MeshIndex) -> bool {
-        self.topology_version == index.topology_version && self.vertices == index.vertex_count()
+        self.topology_version == index.topology_version && self.order.len() == index.vertex_count()
     }
 
-    /// field ← P⁻¹ field, each component solved as one column of an n × 3 right-hand side.
+    /// field ← P⁻¹ field: the forward solve L z = b and the backward solve Lᵀ x = z in the
+    /// factor's order, all three components together, sequentially.
     pub fn apply(&self, field: &mut [V3]) {
-        let n = self.vertices;
-        let mut columns = vec![0.0; 3 * n];
-        for (v, value) in field.iter().enumerate() {
-            for c in 0..3 {
-                columns[c * n + v] = value[c];
+        let mut z: Vec<V3> = self.order.iter().map(|&v| field[v]).collect();
+        for j in 0..z.len() {
+            let range = self.col_ptr[j]..self.col_ptr[j + 1];
+            let zj = z[j] / self.values[range.start];
+            z[j] = zj;
+            for k in range.start + 1..range.end {
+                z[self.row_idx[k]] -= zj * self.values[k];
             }
         }
-        let rhs = faer::MatMut::from_column_major_slice_mut(&mut columns, n, 3);
-        let scratch = self.symbolic.solve_in_place_scratch::<f64>(3, Par::Seq);
-        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
-            Conj::No,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut MemBuffer::new(scratch)),
-        );
-        for (v, value) in field.iter_mut().enumerate() {
-            for c in 0..3 {
-                value[c] = columns[c * n + v];
+        for j in (0..z.len()).rev() {
+            let range = self.col_ptr[j]..self.col_ptr[j + 1];
+            let mut zj = z[j];
+            for k in range.start + 1..range.end {
+                zj -= z[self.row_idx[k]] * self.values[k];
             }
+            z[j] = zj / self.values[range.start];
+        }
+        for (&v, value) in self.order.iter().zip(z) {
+            field[v] = value;
         }
     }
 }
