@@ -66,6 +66,27 @@ fn fire_scene(out: &Path) -> String {
     )
 }
 
+/// A plate relaxed by L-BFGS with the Laplacian preconditioner: its curvature pairs carry
+/// P⁻¹y, which a resumed run must get back bitwise (recomputing it would differ in round-off).
+fn preconditioned_lbfgs_scene(out: &Path) -> String {
+    format!(
+        r#"Scene(
+    name: "restart_preconditioned_lbfgs",
+    seed: 3,
+    output: "{}",
+    checkpoint: (every: 20),
+    generator: (name: "hex_plate", params: (nx: 12, ny: 12, noise: 0.05)),
+    forces: [(name: "surface_tension")],
+    constraints: [(name: "volume_constraint")],
+    boundary_conditions: [(name: "orthogonal_boundary")],
+    solver: (name: "lbfgs", params: (preconditioner: "laplacian"),
+        stop: (max_force: 1e-12, max_steps: 200)),
+    writers: [(name: "vtk", every: 40)],
+)"#,
+        out.display()
+    )
+}
+
 /// Every file of `dir` but the checkpoint, by name; `summary.json` without wall times.
 fn contents(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     let mut files = BTreeMap::new();
@@ -240,6 +261,15 @@ fn kill_and_resume(
 fn a_run_with_t1_transitions_killed_at_five_random_points_resumes_bitwise() {
     let events = kill_and_resume("t1", t1_scene, (25, 360));
     assert!(events["t1"]["count"].as_u64() >= Some(2), "{events}");
+}
+
+#[test]
+fn a_preconditioned_lbfgs_run_killed_at_five_random_points_resumes_bitwise() {
+    kill_and_resume(
+        "preconditioned_lbfgs",
+        preconditioned_lbfgs_scene,
+        (20, 200),
+    );
 }
 
 #[test]

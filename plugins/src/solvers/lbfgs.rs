@@ -104,11 +104,12 @@ impl LbfgsParams {
     }
 }
 
-/// One stored curvature pair with ρ = 1/(sᵀy).
+/// One stored curvature pair with ρ = 1/(sᵀy), and P⁻¹y when preconditioned (else empty).
 struct Pair {
     s: Vec<V3>,
     y: Vec<V3>,
     rho: f64,
+    hy: Vec<V3>,
 }
 
 /// A trial point that passed the line search: the state, its measurement, the step length.
@@ -125,6 +126,8 @@ pub struct Lbfgs {
     gamma: f64,
     current: Option<Measured>,
     preconditioner: Option<LaplacianPreconditioner>,
+    /// P⁻¹g at the current state, g = −force (when preconditioned): the one solve per step.
+    preconditioned_gradient: Option<Vec<V3>>,
 }
 
 impl Lbfgs {
@@ -135,14 +138,17 @@ impl Lbfgs {
             pairs: VecDeque::new(),
             current: None,
             preconditioner: None,
+            preconditioned_gradient: None,
         }
     }
 
-    /// Applies P⁻¹ where there is a preconditioner.
-    fn precondition(&self, field: &mut [V3]) {
-        if let Some(p) = &self.preconditioner {
-            p.apply(field);
-        }
+    /// P⁻¹g for the gradient g = −force, where there is a preconditioner.
+    fn preconditioned(&self, force: &[V3]) -> Option<Vec<V3>> {
+        self.preconditioner.as_ref().map(|p| {
+            let mut hg: Vec<V3> = force.iter().map(|f| -f).collect();
+            p.apply(&mut hg);
+            hg
+        })
     }
 
     /// (Re)builds the preconditioner when asked for one and the topology has changed.
@@ -159,8 +165,8 @@ impl Lbfgs {
         Ok(())
     }
 
-    /// d = −H g by the two-loop recursion.
-    fn direction(&self, g: &[V3]) -> Vec<V3> {
+    /// d = −H g by the two-loop recursion; `hg` is P⁻¹g when preconditioned.
+    fn direction(&self, g: &[V3], hg: Option<&[V3]>) -> Vec<V3> {
         let mut q = g.to_vec();
         let mut a = Vec::with_capacity(self.pairs.len());
         for pair in self.pairs.iter().rev() {
@@ -168,7 +174,13 @@ impl Lbfgs {
             axpy(&mut q, -ai, &pair.y);
             a.push(ai);
         }
-        self.precondition(&mut q);
+        if let Some(hg) = hg {
+            // P⁻¹q by linearity, P⁻¹g − Σ aᵢ P⁻¹yᵢ from the stored products: no solve here.
+            q = hg.to_vec();
+            for (pair, ai) in self.pairs.iter().rev().zip(&a) {
+                axpy(&mut q, -ai, &pair.hy);
+            }
+        }
         q.iter_mut().for_each(|v| *v *= -self.gamma);
         for (pair, ai) in self.pairs.iter().zip(a.into_iter().rev()) {
             let b = pair.rho * dot(&pair.y, &q);
@@ -177,21 +189,25 @@ impl Lbfgs {
         q
     }
 
-    /// Stores the pair (s, y) unless sᵀy ≤ 0, dropping the oldest beyond `memory`.
-    fn remember(&mut self, s: Vec<V3>, y: Vec<V3>) {
+    /// Stores the pair (s, y) unless sᵀy ≤ 0, dropping the oldest beyond `memory`; `hy` is
+    /// P⁻¹y when preconditioned (else empty).
+    fn remember(&mut self, s: Vec<V3>, y: Vec<V3>, hy: Vec<V3>) {
         let sy = dot(&s, &y);
         if sy > 0.0 {
             // γ = sᵀy / yᵀP⁻¹y: exact for a quadratic whose Hessian is a multiple of P. (The
-            // other Barzilai–Borwein scale, sᵀPs / sᵀy, saves this solve but took more steps
-            // and more time on the (23,0) shell.)
-            let mut hy = y.clone();
-            self.precondition(&mut hy);
-            self.gamma = sy / dot(&y, &hy);
+            // other Barzilai–Borwein scale, sᵀPs / sᵀy, took more steps and more time on the
+            // (23,0) shell.)
+            let yhy = if hy.is_empty() {
+                dot(&y, &y)
+            } else {
+                dot(&y, &hy)
+            };
+            self.gamma = sy / yhy;
             if self.pairs.len() == self.params.memory {
                 self.pairs.pop_front();
             }
             let rho = 1.0 / sy;
-            self.pairs.push_back(Pair { s, y, rho });
+            self.pairs.push_back(Pair { s, y, rho, hy });
         }
     }
 
@@ -263,6 +279,7 @@ impl Solver for Lbfgs {
                     s: p.s.clone(),
                     y: p.y.clone(),
                     rho: p.rho,
+                    hy: p.hy.clone(),
                 })
                 .collect(),
         })
@@ -281,12 +298,21 @@ impl Solver for Lbfgs {
             return Err("saved curvature pairs do not match the vertices".into());
         }
         self.gamma = saved.gamma;
+        let preconditioned = self.preconditioner.is_some();
+        if saved
+            .pairs
+            .iter()
+            .any(|p| p.hy.len() != if preconditioned { n } else { 0 })
+        {
+            return Err("saved curvature pairs do not match the preconditioner".into());
+        }
         let pairs = saved.pairs.into_iter();
         self.pairs = pairs
             .map(|p| Pair {
                 s: p.s,
                 y: p.y,
                 rho: p.rho,
+                hy: p.hy,
             })
             .collect();
         Ok(())
@@ -300,6 +326,7 @@ impl Solver for Lbfgs {
         self.prepare_preconditioner(system)?;
         let current = Measured::at(system, &state.positions, state.step)?;
         let report = current.report(0.0, 0);
+        self.preconditioned_gradient = self.preconditioned(&current.force);
         self.current = Some(current);
         Ok(report)
     }
@@ -327,21 +354,33 @@ impl Solver for Lbfgs {
         loop {
             let current = self.current.as_ref().expect("initialize() runs first");
             let g: Vec<V3> = current.force.iter().map(|f| -f).collect();
-            let mut d = self.direction(&g);
+            let hg = self.preconditioned_gradient.as_deref();
+            let mut d = self.direction(&g, hg);
             system.project_to(&state.positions, &mut d, DIRECTION_TOLERANCE)?;
             let descent = dot(&g, &d) < 0.0 && d.iter().all(|v| v.iter().all(|c| c.is_finite()));
             if !descent {
                 self.pairs.clear();
-                d = current.force.iter().map(|f| f * self.gamma).collect();
-                if self.preconditioner.is_some() {
-                    self.precondition(&mut d);
-                    system.project_to(&state.positions, &mut d, DIRECTION_TOLERANCE)?;
-                }
+                d = match hg {
+                    Some(hg) => {
+                        let mut d: Vec<V3> = hg.iter().map(|v| v * -self.gamma).collect();
+                        system.project_to(&state.positions, &mut d, DIRECTION_TOLERANCE)?;
+                        d
+                    }
+                    None => current.force.iter().map(|f| f * self.gamma).collect(),
+                };
             }
             match self.search(system, &state.positions, &d, step, &mut rejected) {
                 Ok(Accepted { x, next, a }) => {
                     let s = difference(&x, &state.positions);
-                    self.remember(s, difference(&current.force, &next.force));
+                    let y = difference(&current.force, &next.force);
+                    let next_hg = self.preconditioned(&next.force);
+                    // P⁻¹y = P⁻¹g' − P⁻¹g: the new state's solve serves both.
+                    let hy = match (&next_hg, &self.preconditioned_gradient) {
+                        (Some(new), Some(old)) => difference(new, old),
+                        _ => Vec::new(),
+                    };
+                    self.remember(s, y, hy);
+                    self.preconditioned_gradient = next_hg;
                     let report = next.report(a, rejected);
                     state.positions = x;
                     state.time += 1.0;
@@ -381,6 +420,9 @@ struct SavedPair {
     y: Vec<V3>,
     #[serde(with = "exact")]
     rho: f64,
+    /// P⁻¹y (empty without a preconditioner, and in checkpoints written before it existed).
+    #[serde(default, with = "exact::vectors")]
+    hy: Vec<V3>,
 }
 
 #[cfg(test)]
