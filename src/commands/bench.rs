@@ -39,10 +39,10 @@ pub struct BenchOptions {
     /// relax: cap on each run's wall time (Euler's runs are the ones that hit it).
     #[arg(long, default_value_t = 600.0)]
     pub max_seconds: f64,
-    /// relax: also compare Euler, L-BFGS and Newton on the (23,0) shell (to max force 1e-4, 1e-6, 1e-7).
+    /// relax: also compare Euler, L-BFGS (plain and Laplacian-preconditioned) and Newton on the (23,0) shell (to max force 1e-4, 1e-6, 1e-7).
     #[arg(long)]
     pub large: bool,
-    /// relax: also time L-BFGS (and Newton) to 1e-6 and 1e-7 on (5,0), (8,0), (12,0), (16,0), (23,0).
+    /// relax: also time L-BFGS (and lbfgs_laplacian, Newton) to 1e-6 and 1e-7 on (5,0), (8,0), (12,0), (16,0), (23,0).
     #[arg(long)]
     pub scaling: bool,
     /// relax: only the second-order comparison (sparse_newton, newton, lbfgs on the (27,31)

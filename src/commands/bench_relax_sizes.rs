@@ -1,8 +1,9 @@
 //! `epivm bench relax --large / --scaling / --huge`: the large shells. `--large` relaxes the
 //! (23,0) shell (and with `--huge` the (32,0) one, 10 242 cells) with Euler (on (23,0) only: it
-//! would hit the cap on (32,0)), L-BFGS and Newton to 1e-4, 1e-6 and 1e-7, prints times,
+//! would hit the cap on (32,0)), L-BFGS, L-BFGS with the Laplacian preconditioner
+//! (`lbfgs_laplacian`) and Newton to 1e-4, 1e-6 and 1e-7, prints times,
 //! gradient evaluations, Euler / fastest at 1e-7 and the per-iteration breakdown
-//! (`relax_large.csv`). `--scaling` times L-BFGS (and Newton) to 1e-6 and 1e-7 from (5,0) to
+//! (`relax_large.csv`). `--scaling` times L-BFGS (and `lbfgs_laplacian`, Newton) to 1e-6 and 1e-7 from (5,0) to
 //! (23,0) (or (32,0)) and fits the growth exponent of the wall time in cells
 //! (`relax_scaling.csv`). `--solvers` filters both, L-BFGS always runs.
 
@@ -17,7 +18,7 @@ const LARGE_TARGETS: [f64; 3] = [1e-4, 1e-6, 1e-7];
 /// Force targets of the scaling fit (1e-6 is the historical column).
 const SCALING_TARGETS: [f64; 2] = [1e-6, 1e-7];
 
-/// The solvers of the large runs and the scaling fit: Euler (large only), L-BFGS, Newton.
+/// The solvers of the large runs and the scaling fit: Euler (large only), L-BFGS (both), Newton.
 fn spec(name: &str) -> (&'static str, &'static str) {
     *SOLVERS
         .iter()
