@@ -85,16 +85,7 @@ fn conjugate_gradient_gram_solves_give_bitwise_identical_summaries_on_one_and_tw
     let solver = "(name: \"lbfgs\", stop: (max_force: 1e-12, max_steps: 40))";
     let scene = plate_scene("nx: 32, ny: 32, noise: 0.05", solver, "");
     let path = write_scene(dir.path(), "scene.ron", &scene);
-    let summaries: Vec<serde_json::Value> = ["1", "2"]
-        .iter()
-        .map(|threads| {
-            let out_dir = dir.path().join(format!("t{threads}"));
-            let args = ["--threads", threads, "run", path.to_str().unwrap(), "--out"];
-            let out = run(&[&args[..], &[out_dir.to_str().unwrap(), "--quiet"]].concat());
-            assert!(out.status.success(), "{}", stderr(&out));
-            summary(&out_dir)
-        })
-        .collect();
+    let summaries = summaries_on_one_and_two_threads(dir.path(), &path);
     assert!(summaries[0]["cells"].as_u64().unwrap() as usize >= ITERATIVE_GRAM_ROWS);
     for key in ["energy", "max_force", "steps", "max_volume_error"] {
         assert_eq!(summaries[0][key], summaries[1][key], "{key}");

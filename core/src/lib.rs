@@ -69,6 +69,8 @@ pub mod solver;
 pub mod source_location;
 /// Assembled sparse Hessians over vertex positions (3 × 3 blocks).
 pub mod sparse_hessian;
+/// The numeric sparse Cholesky factorisation, sequential.
+pub mod sparse_llt;
 /// Stability of equilibria: lowest eigenvalues of the constrained Hessian.
 pub mod stability;
 /// The paper's stopping rule: the largest face-area change over a window.

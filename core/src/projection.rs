@@ -22,6 +22,7 @@ use rayon::prelude::*;
 
 use crate::constraint::ConstraintRows;
 use crate::error::Diagnosis;
+use crate::sparse_llt::factorize_numeric_llt;
 
 /// Factorises Gram matrices. The assembly plan (which products land in which matrix entry)
 /// and faer's symbolic Cholesky are computed once per sparsity pattern; each call then only
@@ -276,19 +277,7 @@ impl GramSolver {
         let symbolic = &self.plan.as_ref().expect("assembled above").symbolic;
         let matrix =
             faer::sparse::SparseColMatRef::new(gram.pattern.as_ref().as_ref(), &gram.values);
-        let mut factor = vec![0.0; symbolic.len_val()];
-        let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
-        symbolic
-            .factorize_numeric_llt(
-                &mut factor,
-                matrix,
-                Side::Lower,
-                Default::default(),
-                Par::Seq,
-                MemStack::new(&mut MemBuffer::new(scratch)),
-                Default::default(),
-            )
-            .map_err(singular)?;
+        let factor = factorize_numeric_llt(symbolic, matrix).map_err(singular)?;
         Ok(GramFactor {
             llt: Some((Arc::clone(symbolic), Arc::new(factor))),
             size: n,

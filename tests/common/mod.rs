@@ -42,6 +42,24 @@ pub fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&text).expect("summary is JSON")
 }
 
+/// Runs `scene` (a file in `dir`) with `--threads 1` and `--threads 2`, each into its own
+/// folder of `dir`, and returns the two summaries (for bitwise thread-independence checks).
+pub fn summaries_on_one_and_two_threads(dir: &Path, scene: &Path) -> [serde_json::Value; 2] {
+    ["1", "2"].map(|threads| {
+        let out_dir = dir.join(format!("t{threads}"));
+        let args = [
+            "--threads",
+            threads,
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+        ];
+        let out = run(&[&args[..], &[out_dir.to_str().unwrap(), "--quiet"]].concat());
+        assert!(out.status.success(), "{}", stderr(&out));
+        summary(&out_dir)
+    })
+}
+
 pub fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }

@@ -12,13 +12,13 @@
 //! count).
 
 use epivm_core::prelude::*;
-use faer::dyn_stack::{MemBuffer, MemStack};
+use epivm_core::sparse_llt::factorize_numeric_llt;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholeskyRaw,
 };
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::SymbolicSparseColMat;
-use faer::{Par, Side};
+use faer::Side;
 
 type V3 = Vector3<f64>;
 
@@ -86,19 +86,7 @@ impl LaplacianPreconditioner {
             factorize_symbolic_cholesky(pattern.as_ref(), Side::Lower, Default::default(), params)
                 .map_err(failed)?;
         let matrix = faer::sparse::SparseColMatRef::new(pattern.as_ref(), &values);
-        let mut factor = vec![0.0; symbolic.len_val()];
-        let scratch = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
-        symbolic
-            .factorize_numeric_llt(
-                &mut factor,
-                matrix,
-                Side::Lower,
-                Default::default(),
-                Par::Seq,
-                MemStack::new(&mut MemBuffer::new(scratch)),
-                Default::default(),
-            )
-            .map_err(failed)?;
+        let factor = factorize_numeric_llt(&symbolic, matrix).map_err(failed)?;
         let SymbolicCholeskyRaw::Simplicial(simplicial) = symbolic.raw() else {
             return Err(failed("not a simplicial factor"));
         };
