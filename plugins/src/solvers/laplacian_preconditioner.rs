@@ -1,12 +1,15 @@
 //! A graph-Laplacian preconditioner for first-order minimisers: P = L + c·I, with L the
-//! Laplacian of the mesh's edge graph (every pair of consecutive vertices of a face loop, weight
-//! 1), applied to each Cartesian component alike.
+//! Laplacian of the mesh's edge graph (every pair of consecutive vertices of a face loop: weight
+//! 1 within a sheet, `lateral_weight` between a vertex and its apical/basal twin), applied to
+//! each Cartesian component alike.
 //!
 //! Why: the vertex model's stiffness couples neighbouring vertices like a membrane under tension
 //! (its Hessian has the Laplacian's structure, Γ times it roughly), so long-wavelength modes are
 //! soft by the square of their wavelength, and a first-order method needs more iterations the
 //! larger the tissue. P⁻¹ rescales those modes; the shift c (relative to the mean degree) keeps
-//! P positive definite and sets the wavelength beyond which modes are treated alike. P depends
+//! P positive definite and sets the wavelength beyond which modes are treated alike. The lateral
+//! weight is measured, not derived: 0.25 took 59 steps on the (23,0) shell against 90 at 1 and
+//! 115 at 0 (two uncoupled sheets), and 729 against 919 on the (27,31) plate. P depends
 //! on the topology only: its sparse Cholesky factor is computed once per topology, and each
 //! application is two sparse triangular solves, sequential (the same bits for any thread
 //! count).
@@ -38,8 +41,10 @@ fn failed(e: impl std::fmt::Debug) -> Diagnosis {
 }
 
 impl LaplacianPreconditioner {
-    /// Factorises L + shift·d̄·I for the edge graph of `index` (d̄: the mean vertex degree).
-    pub fn new(index: &MeshIndex, shift: f64) -> Result<Self, Diagnosis> {
+    /// Factorises L + shift·d̄·I for the edge graph of `index` (d̄: the mean weighted vertex
+    /// degree); the lateral edges (a vertex and its apical/basal twin) weigh `lateral_weight`,
+    /// the others 1.
+    pub fn new(index: &MeshIndex, shift: f64, lateral_weight: f64) -> Result<Self, Diagnosis> {
         let n = index.vertex_count();
         let mut edges: Vec<(u32, u32)> = Vec::new();
         for f in 0..index.face_count() {
@@ -51,10 +56,17 @@ impl LaplacianPreconditioner {
         }
         edges.sort_unstable();
         edges.dedup();
+        let weight = |a: u32, b: u32| {
+            if index.vertex_twin[a as usize] == b {
+                lateral_weight
+            } else {
+                1.0
+            }
+        };
         let mut degree = vec![0.0f64; n];
         for &(a, b) in &edges {
-            degree[a as usize] += 1.0;
-            degree[b as usize] += 1.0;
+            degree[a as usize] += weight(a, b);
+            degree[b as usize] += weight(a, b);
         }
         let mean_degree = degree.iter().sum::<f64>() / n.max(1) as f64;
         // Lower triangle by columns: the diagonal, then each edge (row a > column b).
@@ -62,7 +74,7 @@ impl LaplacianPreconditioner {
             .map(|v| vec![(v, degree[v] + shift * mean_degree)])
             .collect();
         for &(a, b) in &edges {
-            columns[b as usize].push((a as usize, -1.0));
+            columns[b as usize].push((a as usize, -weight(a, b)));
         }
         let mut col_ptr = Vec::with_capacity(n + 1);
         let mut row_idx = Vec::new();
@@ -149,7 +161,7 @@ mod tests {
 
     /// P x from the definition (degree + shift·d̄ on the diagonal, −1 per edge), independent of
     /// the factorisation: the edges are collected here from the face loops again.
-    fn p_times(index: &MeshIndex, shift: f64, x: &[V3]) -> Vec<V3> {
+    fn p_times(index: &MeshIndex, shift: f64, lateral: f64, x: &[V3]) -> Vec<V3> {
         let mut neighbours = vec![std::collections::BTreeSet::new(); index.vertex_count()];
         for f in 0..index.face_count() {
             let loop_ = index.face_vertices(f);
@@ -159,14 +171,23 @@ mod tests {
                 neighbours[b as usize].insert(a as usize);
             }
         }
-        let mean_degree =
-            neighbours.iter().map(|n| n.len()).sum::<usize>() as f64 / index.vertex_count() as f64;
+        let weight = |v: usize, u: usize| {
+            if index.vertex_twin[v] as usize == u {
+                lateral
+            } else {
+                1.0
+            }
+        };
+        let degree: Vec<f64> = (0..x.len())
+            .map(|v| neighbours[v].iter().map(|&u| weight(v, u)).sum())
+            .collect();
+        let mean_degree = degree.iter().sum::<f64>() / x.len() as f64;
         (0..x.len())
             .map(|v| {
-                let diagonal = neighbours[v].len() as f64 + shift * mean_degree;
+                let diagonal = degree[v] + shift * mean_degree;
                 neighbours[v]
                     .iter()
-                    .fold(x[v] * diagonal, |acc, &u| acc - x[u])
+                    .fold(x[v] * diagonal, |acc, &u| acc - x[u] * weight(v, u))
             })
             .collect()
     }
@@ -177,8 +198,8 @@ mod tests {
     fn apply_inverts_the_shifted_graph_laplacian_of_the_face_loops() {
         for scene in [Scene::Shell, Scene::Plate] {
             let (system, x) = build(scene);
-            let shift = 0.01;
-            let p = LaplacianPreconditioner::new(&system.index, shift).unwrap();
+            let (shift, lateral) = (0.01, 0.25);
+            let p = LaplacianPreconditioner::new(&system.index, shift, lateral).unwrap();
             assert!(p.fits(&system.index));
             let r: Vec<V3> = x
                 .iter()
@@ -187,7 +208,7 @@ mod tests {
                 .collect();
             let mut z = r.clone();
             p.apply(&mut z);
-            let back = p_times(&system.index, shift, &z);
+            let back = p_times(&system.index, shift, lateral, &z);
             let scale = max_norm(&r);
             for (a, b) in back.iter().zip(&r) {
                 assert!((a - b).norm() < 1e-11 * scale, "{a} vs {b}");

@@ -14,8 +14,8 @@
 //!
 //! With `preconditioner: "laplacian"`, H₀ = γP⁻¹ with P the shifted graph Laplacian of the mesh
 //! ([`LaplacianPreconditioner`]), γ = sᵀy/yᵀP⁻¹y: the soft long-wavelength modes that make the
-//! plain solver's iteration count grow with the tissue are rescaled (on the (12,0) shell 51
-//! instead of 124 steps to max force 1e-7, on the (23,0) one 90 instead of 269). It is meant
+//! plain solver's iteration count grow with the tissue are rescaled (on the (12,0) shell 39
+//! instead of 124 steps to max force 1e-7, on the (23,0) one 59 instead of 269). It is meant
 //! for relaxations at a fixed topology (static shapes, sweeps): its smooth first steps can
 //! carry a short edge past a T1 threshold's reach (in `plate_t1.ron` the four defects' edges
 //! collapse to a kink without a T1 and the run stalls where plain L-BFGS swaps them at step 2).
@@ -58,6 +58,9 @@ pub struct LbfgsParams {
     pub preconditioner: LbfgsPreconditioner,
     /// The Laplacian preconditioner's shift, relative to the mean vertex degree d̄.
     pub preconditioner_shift: f64,
+    /// The Laplacian's weight of a lateral edge (a vertex and its apical/basal twin), relative
+    /// to an edge within a sheet.
+    pub preconditioner_lateral_weight: f64,
 }
 
 /// The initial inverse Hessian's shape (its scale γ comes from the newest curvature pair).
@@ -82,6 +85,7 @@ impl Default for LbfgsParams {
             energy_noise: 1e-13,
             preconditioner: LbfgsPreconditioner::None,
             preconditioner_shift: 0.01,
+            preconditioner_lateral_weight: 0.25,
         }
     }
 }
@@ -100,7 +104,11 @@ impl LbfgsParams {
             return Err(params.error("max_backtracks", "must be at least 1"));
         }
         params.require_non_negative("energy_noise", self.energy_noise)?;
-        params.require_positive("preconditioner_shift", self.preconditioner_shift)
+        params.require_positive("preconditioner_shift", self.preconditioner_shift)?;
+        params.require_non_negative(
+            "preconditioner_lateral_weight",
+            self.preconditioner_lateral_weight,
+        )
     }
 }
 
@@ -159,8 +167,12 @@ impl Lbfgs {
                 .as_ref()
                 .is_none_or(|p| !p.fits(&system.index))
         {
-            let shift = self.params.preconditioner_shift;
-            self.preconditioner = Some(LaplacianPreconditioner::new(&system.index, shift)?);
+            let (shift, lateral) = (
+                self.params.preconditioner_shift,
+                self.params.preconditioner_lateral_weight,
+            );
+            let p = LaplacianPreconditioner::new(&system.index, shift, lateral)?;
+            self.preconditioner = Some(p);
         }
         Ok(())
     }
@@ -482,6 +494,10 @@ mod tests {
         assert_eq!(
             bad(|p| p.preconditioner_shift = 0.0),
             "solver.params.preconditioner_shift"
+        );
+        assert_eq!(
+            bad(|p| p.preconditioner_lateral_weight = -1.0),
+            "solver.params.preconditioner_lateral_weight"
         );
     }
 }
