@@ -40,7 +40,7 @@ fn relax_shell(params: &str) -> (f64, f64, usize) {
 
 /// The same minimum as plain L-BFGS: energies within 1e-12 relative at max force 1e-8 (issue
 /// 14's criterion: at that force both are within ~1e-15 of the minimum), volumes within 1e-10
-/// after every step. And fewer steps: measured 64 against 150 (the soft long-wavelength modes
+/// after every step. And fewer steps: measured 48 against 150 (the soft long-wavelength modes
 /// of the shell, which cost the plain solver iterations that grow with its size); the bound,
 /// 0.6 of the plain count, leaves room for round-off in the counts (a few per cent).
 #[test]
