@@ -7,43 +7,19 @@ mod common;
 
 use common::*;
 use epivm as _;
-use epivm_core::params::Params;
-use epivm_core::registry;
-use epivm_core::scene::Scene;
-use epivm_core::simulation::Simulation;
-use epivm_core::solver::Solver;
 use epivm_core::system::ITERATIVE_GRAM_ROWS;
 
 /// Relaxes the (12,0) shell (1442 cells, above the threshold) by L-BFGS to max force 1e-8,
 /// with Gram systems from `iterative_rows` rows on solved iteratively. Returns the energy, the
 /// largest volume residual seen after any step, and the numbers of CG solves and factorisations.
 fn relax_shell(iterative_rows: usize) -> (f64, f64, usize, usize) {
-    let text = r#"Scene(name: "shell", generator: (name: "caspar_klug", params: (h: 12, k: 0)),
-        forces: [(name: "surface_tension")], constraints: [(name: "volume_constraint")],
-        solver: (name: "lbfgs", stop: (max_force: 1e-8, max_steps: 1000)))"#;
-    let simulation = Simulation::build(Scene::from_ron(text, "test").unwrap()).unwrap();
-    let (mut system, mut state) = (simulation.system, simulation.state);
-    system.set_iterative_gram_rows(iterative_rows);
-    system.restore(&mut state.positions, 0).unwrap();
-    let params = Params::new(simulation.scene.solver.params.clone(), "solver.params");
-    let mut solver = registry::build::<dyn Solver>("lbfgs", &params, "solver.name").unwrap();
-    let mut report = solver.initialize(&mut system, &mut state).unwrap();
-    let mut worst_volume: f64 = 0.0;
-    while report.max_force > 1e-8 {
-        assert!(
-            state.step < 1000,
-            "not converged: max force {}",
-            report.max_force
-        );
-        report = solver.step(&mut system, &mut state).unwrap();
-        state.step += 1;
-        let residual = system.worst_residual(&state.positions).unwrap();
-        worst_volume = worst_volume.max(residual.residual.abs());
-    }
-    let profile = system.profile();
+    let relaxed = relax_12_0_shell_by_lbfgs("", |system| {
+        system.set_iterative_gram_rows(iterative_rows);
+    });
+    let profile = relaxed.profile;
     (
-        report.energy,
-        worst_volume,
+        relaxed.energy,
+        relaxed.worst_volume,
         profile.cg_solves.calls,
         profile.factorize.calls,
     )

@@ -7,35 +7,12 @@ mod common;
 
 use common::*;
 use epivm as _;
-use epivm_core::params::Params;
-use epivm_core::registry;
-use epivm_core::scene::Scene;
-use epivm_core::simulation::Simulation;
-use epivm_core::solver::Solver;
 
 /// Relaxes the (12,0) shell (1442 cells) by L-BFGS with `params` to max force 1e-8. Returns
 /// the energy, the largest volume residual after any step, and the number of steps.
 fn relax_shell(params: &str) -> (f64, f64, usize) {
-    let text = format!(
-        r#"Scene(name: "shell", generator: (name: "caspar_klug", params: (h: 12, k: 0)),
-        forces: [(name: "surface_tension")], constraints: [(name: "volume_constraint")],
-        solver: (name: "lbfgs", params: ({params}), stop: (max_force: 1e-8, max_steps: 1000)))"#
-    );
-    let simulation = Simulation::build(Scene::from_ron(&text, "test").unwrap()).unwrap();
-    let (mut system, mut state) = (simulation.system, simulation.state);
-    system.restore(&mut state.positions, 0).unwrap();
-    let params = Params::new(simulation.scene.solver.params.clone(), "solver.params");
-    let mut solver = registry::build::<dyn Solver>("lbfgs", &params, "solver.name").unwrap();
-    let mut report = solver.initialize(&mut system, &mut state).unwrap();
-    let mut worst_volume: f64 = 0.0;
-    while report.max_force > 1e-8 {
-        assert!(state.step < 1000, "not converged: {}", report.max_force);
-        report = solver.step(&mut system, &mut state).unwrap();
-        state.step += 1;
-        let residual = system.worst_residual(&state.positions).unwrap();
-        worst_volume = worst_volume.max(residual.residual.abs());
-    }
-    (report.energy, worst_volume, state.step)
+    let relaxed = relax_12_0_shell_by_lbfgs(params, |_| {});
+    (relaxed.energy, relaxed.worst_volume, relaxed.steps)
 }
 
 /// The same minimum as plain L-BFGS: energies within 1e-12 relative at max force 1e-8 (issue

@@ -60,6 +60,55 @@ pub fn summaries_on_one_and_two_threads(dir: &Path, scene: &Path) -> [serde_json
     })
 }
 
+/// What [`relax_12_0_shell_by_lbfgs`] measured.
+pub struct ShellRelaxation {
+    /// The final energy.
+    pub energy: f64,
+    /// The largest volume residual after any step.
+    pub worst_volume: f64,
+    /// Steps to max force 1e-8.
+    pub steps: usize,
+    /// The system's operation counts and times.
+    pub profile: epivm_core::profile::Profile,
+}
+
+/// Relaxes the (12,0) Caspar–Klug shell (1442 cells) by `lbfgs` with `params` (RON fields) to
+/// max force 1e-8, after `configure` has adjusted the system, checking the volumes after every
+/// step.
+pub fn relax_12_0_shell_by_lbfgs(
+    params: &str,
+    configure: impl FnOnce(&mut epivm_core::system::System),
+) -> ShellRelaxation {
+    use epivm_core::{params::Params, registry, scene::Scene, simulation::Simulation};
+    let text = format!(
+        r#"Scene(name: "shell", generator: (name: "caspar_klug", params: (h: 12, k: 0)),
+        forces: [(name: "surface_tension")], constraints: [(name: "volume_constraint")],
+        solver: (name: "lbfgs", params: ({params}), stop: (max_force: 1e-8, max_steps: 1000)))"#
+    );
+    let simulation = Simulation::build(Scene::from_ron(&text, "test").unwrap()).unwrap();
+    let (mut system, mut state) = (simulation.system, simulation.state);
+    configure(&mut system);
+    system.restore(&mut state.positions, 0).unwrap();
+    let params = Params::new(simulation.scene.solver.params.clone(), "solver.params");
+    let mut solver =
+        registry::build::<dyn epivm_core::solver::Solver>("lbfgs", &params, "solver.name").unwrap();
+    let mut report = solver.initialize(&mut system, &mut state).unwrap();
+    let mut worst_volume: f64 = 0.0;
+    while report.max_force > 1e-8 {
+        assert!(state.step < 1000, "not converged: {}", report.max_force);
+        report = solver.step(&mut system, &mut state).unwrap();
+        state.step += 1;
+        let residual = system.worst_residual(&state.positions).unwrap();
+        worst_volume = worst_volume.max(residual.residual.abs());
+    }
+    ShellRelaxation {
+        energy: report.energy,
+        worst_volume,
+        steps: state.step,
+        profile: system.profile(),
+    }
+}
+
 pub fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
