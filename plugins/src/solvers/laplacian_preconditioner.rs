@@ -99,11 +99,16 @@ impl LaplacianPreconditioner {
     ) -> Result<Self, Diagnosis> {
         let n = index.vertex_count();
         let edges = edges_of(index);
-        let is_lateral = |a: u32, b: u32| index.vertex_twin[a as usize] == b;
-        let weighted: Vec<(u32, u32, f64)> = edges
-            .iter()
-            .map(|&(a, b)| (a, b, if is_lateral(a, b) { lateral_weight } else { 1.0 }))
-            .collect();
+        let weight = |a: u32, b: u32| {
+            let lateral = index.vertex_twin[a as usize] == b;
+            if lateral {
+                lateral_weight
+            } else {
+                1.0
+            }
+        };
+        let weighted: Vec<(u32, u32, f64)> =
+            edges.iter().map(|&(a, b)| (a, b, weight(a, b))).collect();
         let mut degree = vec![0.0f64; n];
         for &(a, b, weight) in &weighted {
             degree[a as usize] += weight;
@@ -301,9 +306,8 @@ mod tests {
                 .collect();
             let scale = max_norm(&r);
             for allow_split in [true, false] {
-                let p =
-                    LaplacianPreconditioner::build(&system.index, shift, lateral, allow_split)
-                        .unwrap();
+                let p = LaplacianPreconditioner::build(&system.index, shift, lateral, allow_split)
+                    .unwrap();
                 assert!(p.fits(&system.index));
                 assert_eq!(p.is_split(), allow_split, "{scene:?}");
                 let mut z = r.clone();

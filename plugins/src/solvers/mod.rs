@@ -22,8 +22,8 @@ mod sparse_newton_tests;
 pub mod steihaug;
 /// Checks shared by solvers (is a trial state acceptable?) and their step-rejection loop.
 pub mod step_check;
-/// A sparse Cholesky factor applied to fields of 3-vectors (the preconditioner's solves).
-pub mod v3_cholesky;
 /// Test scenes and a volume-checking relaxation loop shared by the solver tests.
 #[cfg(test)]
 mod test_scenes;
+/// A sparse Cholesky factor applied to fields of 3-vectors (the preconditioner's solves).
+pub mod v3_cholesky;
