@@ -107,7 +107,7 @@ fn a_restore_after_a_tangent_step_takes_chord_steps_from_residuals_and_meets_the
 }
 
 #[test]
-fn a_large_step_falls_back_to_newton_steps_and_still_meets_the_tolerance() {
+fn a_large_step_takes_newton_steps_each_followed_by_residual_only_chord_steps() {
     let (mut system, x) = plate();
     let gradient = system.evaluate(&x).gradient;
     system.projected_force(&x, &gradient).unwrap();
@@ -121,6 +121,18 @@ fn a_large_step_falls_back_to_newton_steps_and_still_meets_the_tolerance() {
     assert!(
         spent.rows.calls >= 2,
         "Newton steps with full rows: {spent:?}"
+    );
+    // Rows once per Newton step (each with its own factorisation: 400 rows are below the
+    // iterative threshold) and once to confirm; the iterates between take chord steps from
+    // residuals alone, with the last Newton step's factor.
+    assert_eq!(
+        spent.rows.calls,
+        spent.factorize.calls + 1,
+        "rows only for Newton steps and the confirmation: {spent:?}"
+    );
+    assert!(
+        spent.residuals.calls >= 1,
+        "chord steps after Newton: {spent:?}"
     );
 }
 
