@@ -65,12 +65,16 @@ impl OrthogonalBoundary {
     }
 
     fn axis(&self, config: &Configuration, edge: &BoundaryEdge) -> V3 {
-        let mut points = Vec::with_capacity(6);
+        self.axis_with(config, edge, &mut Vec::with_capacity(6))
+    }
+
+    /// [`Self::axis`] with the caller's buffer for the face points (no allocation).
+    fn axis_with(&self, config: &Configuration, edge: &BoundaryEdge, points: &mut Vec<V3>) -> V3 {
         edge.faces
             .iter()
             .map(|&(f, sign)| {
-                config.index.face_points(f, config.positions, &mut points);
-                unit_normal(&points) * sign
+                config.index.face_points(f, config.positions, points);
+                unit_normal(points) * sign
             })
             .sum()
     }

@@ -14,6 +14,7 @@
 use epivm_core::geometry::face::unit_normal_directional_gradient;
 use epivm_core::prelude::*;
 use nalgebra::Matrix3;
+use rayon::prelude::*;
 
 use super::{perpendicular_basis, BoundaryEdge, OrthogonalBoundary, V3};
 
@@ -24,98 +25,145 @@ impl OrthogonalBoundary {
     /// ∇φ_k of φ_k = t_k·(u − (u·N̂)N̂) for the basis frozen, at any configuration (not only
     /// where t_k ⊥ N̂): with P = I − N̂N̂ᵀ and |a| the unnormalised axis,
     /// ∂φ/∂u = t − (t·N̂)N̂ and, through N̂, Σ_f sign_f ∇(w·n̂_f) with
-    /// w = −((t·N̂)Pu + (u·N̂)Pt)/|a|.
+    /// w = −((t·N̂)Pu + (u·N̂)Pt)/|a|. Written into `scratch.gradients` (no allocation: this
+    /// runs 6 times per vertex of every edge).
     fn frozen_basis_gradient(
         &self,
         config: &Configuration,
         edge: &BoundaryEdge,
         basis: &[V3; 2],
-    ) -> [Vec<(u32, V3)>; 2] {
+        scratch: &mut Scratch,
+    ) {
         let x = config.positions;
         let u = x[edge.apical as usize] - x[edge.basal as usize];
-        let axis = self.axis(config, edge);
+        let axis = self.axis_with(config, edge, &mut scratch.points);
         let norm = axis.norm();
         let normal = axis / norm;
         let perpendicular = |a: V3| a - normal * a.dot(&normal);
-        let mut points = Vec::with_capacity(6);
-        let mut local = vec![V3::zeros(); 8];
-        basis.map(|t| {
+        for (t, gradient) in basis.iter().zip(&mut scratch.gradients) {
             let along_u = t - normal * t.dot(&normal);
-            let mut gradient = vec![(edge.apical, along_u), (edge.basal, -along_u)];
-            let w = -(perpendicular(u) * t.dot(&normal) + perpendicular(t) * u.dot(&normal)) / norm;
+            gradient.clear();
+            gradient.extend([(edge.apical, along_u), (edge.basal, -along_u)]);
+            let w =
+                -(perpendicular(u) * t.dot(&normal) + perpendicular(*t) * u.dot(&normal)) / norm;
             for &(f, sign) in &edge.faces {
-                config.index.face_points(f, x, &mut points);
-                local.resize(points.len(), V3::zeros());
-                unit_normal_directional_gradient(&points, &w, &mut local);
+                config.index.face_points(f, x, &mut scratch.points);
+                scratch.local.resize(scratch.points.len(), V3::zeros());
+                unit_normal_directional_gradient(&scratch.points, &w, &mut scratch.local);
                 gradient.extend(
                     config
                         .index
                         .face_vertices(f)
                         .iter()
-                        .zip(&local)
+                        .zip(&scratch.local)
                         .map(|(&v, g)| (v, g * sign)),
                 );
             }
-            gradient
-        })
+        }
     }
 
-    /// Adds Σ weights[r]·∇²φ_r over all rows (two per edge, in `evaluate`'s order).
+    /// Adds Σ weights[r]·∇²φ_r over all rows (two per edge, in `evaluate`'s order). The edges'
+    /// tables are differenced in parallel and added in edge order, so the assembled Hessian is
+    /// bitwise the same for any thread count.
     pub(super) fn add_row_hessians(
         &self,
         config: &Configuration,
         weights: &[f64],
         hessian: &mut SparseHessian,
     ) {
+        let tables: Vec<(Vec<u32>, Vec<Matrix3<f64>>)> = self
+            .edges
+            .par_iter()
+            .enumerate()
+            .map_init(
+                || Scratch::new(config.positions),
+                |scratch, (e, edge)| {
+                    let weights = (weights[2 * e], weights[2 * e + 1]);
+                    self.edge_hessian(config, edge, weights, scratch)
+                },
+            )
+            .collect();
+        for (local, table) in &tables {
+            hessian.add_dense(local, table, 1.0);
+        }
+    }
+
+    /// One edge's w0·∇²φ_0 + w1·∇²φ_1 over its own vertices (sorted), as an n × n table of
+    /// symmetrised 3 × 3 blocks: central differences of the frozen-basis gradients, one vertex
+    /// coordinate at a time.
+    fn edge_hessian(
+        &self,
+        config: &Configuration,
+        edge: &BoundaryEdge,
+        (w0, w1): (f64, f64),
+        scratch: &mut Scratch,
+    ) -> (Vec<u32>, Vec<Matrix3<f64>>) {
         let index = config.index;
-        let mut y = config.positions.to_vec();
-        let mut table = Vec::new();
-        for (e, edge) in self.edges.iter().enumerate() {
-            let basis = perpendicular_basis(&self.axis(config, edge).normalize());
-            let mut local: Vec<u32> = vec![edge.apical, edge.basal];
-            for &(f, _) in &edge.faces {
-                local.extend_from_slice(index.face_vertices(f));
-            }
-            local.sort_unstable();
-            local.dedup();
-            let n = local.len();
-            // Column (b, k) of the 3n × 3n table: d/dy_bk of Σ_r w_r ∇φ_r.
-            let mut columns = vec![0.0; 9 * n * n];
-            let (w0, w1) = (weights[2 * e], weights[2 * e + 1]);
-            for (b, &vb) in local.iter().enumerate() {
-                for k in 0..3 {
-                    let mut difference = vec![V3::zeros(); n];
-                    for sign in [1.0, -1.0] {
-                        y[vb as usize][k] = config.positions[vb as usize][k] + sign * STEP;
-                        let shifted = Configuration {
-                            index,
-                            positions: &y,
-                        };
-                        let [g0, g1] = self.frozen_basis_gradient(&shifted, edge, &basis);
-                        for (gradient, w) in [(g0, w0), (g1, w1)] {
-                            for (v, g) in gradient {
-                                let a = local.binary_search(&v).expect("edge vertex");
-                                difference[a] += g * (sign * w / (2.0 * STEP));
-                            }
-                        }
-                    }
-                    y[vb as usize][k] = config.positions[vb as usize][k];
-                    for (a, d) in difference.iter().enumerate() {
-                        for r in 0..3 {
-                            columns[(3 * a + r) * 3 * n + 3 * b + k] = d[r];
+        let basis = perpendicular_basis(&self.axis(config, edge).normalize());
+        let mut local: Vec<u32> = vec![edge.apical, edge.basal];
+        for &(f, _) in &edge.faces {
+            local.extend_from_slice(index.face_vertices(f));
+        }
+        local.sort_unstable();
+        local.dedup();
+        let n = local.len();
+        // Column (b, k) of the 3n × 3n table: d/dy_bk of Σ_r w_r ∇φ_r.
+        let mut columns = vec![0.0; 9 * n * n];
+        let mut difference = vec![V3::zeros(); n];
+        let mut y = std::mem::take(&mut scratch.positions);
+        for (b, &vb) in local.iter().enumerate() {
+            for k in 0..3 {
+                difference.fill(V3::zeros());
+                for sign in [1.0, -1.0] {
+                    y[vb as usize][k] = config.positions[vb as usize][k] + sign * STEP;
+                    let shifted = Configuration {
+                        index,
+                        positions: &y,
+                    };
+                    self.frozen_basis_gradient(&shifted, edge, &basis, scratch);
+                    for (gradient, w) in scratch.gradients.iter().zip([w0, w1]) {
+                        for (v, g) in gradient {
+                            let a = local.binary_search(v).expect("edge vertex");
+                            difference[a] += g * (sign * w / (2.0 * STEP));
                         }
                     }
                 }
+                y[vb as usize][k] = config.positions[vb as usize][k];
+                for (a, d) in difference.iter().enumerate() {
+                    for r in 0..3 {
+                        columns[(3 * a + r) * 3 * n + 3 * b + k] = d[r];
+                    }
+                }
             }
-            table.clear();
-            table.extend((0..n * n).map(|ab| {
+        }
+        scratch.positions = y;
+        let at = |i: usize, j: usize| columns[i * 3 * n + j];
+        let table = (0..n * n)
+            .map(|ab| {
                 let (a, b) = (ab / n, ab % n);
-                Matrix3::from_fn(|r, c| {
-                    let at = |i: usize, j: usize| columns[i * 3 * n + j];
-                    0.5 * (at(3 * a + r, 3 * b + c) + at(3 * b + c, 3 * a + r))
-                })
-            }));
-            hessian.add_dense(&local, &table, 1.0);
+                Matrix3::from_fn(|r, c| 0.5 * (at(3 * a + r, 3 * b + c) + at(3 * b + c, 3 * a + r)))
+            })
+            .collect();
+        (local, table)
+    }
+}
+
+/// One worker's buffers for [`OrthogonalBoundary::edge_hessian`]: a copy of the positions to
+/// shift one coordinate at a time (always put back) and the gradient buffers.
+struct Scratch {
+    positions: Vec<V3>,
+    points: Vec<V3>,
+    local: Vec<V3>,
+    gradients: [Vec<(u32, V3)>; 2],
+}
+
+impl Scratch {
+    fn new(positions: &[V3]) -> Self {
+        Self {
+            positions: positions.to_vec(),
+            points: Vec::with_capacity(8),
+            local: vec![V3::zeros(); 8],
+            gradients: [Vec::with_capacity(64), Vec::with_capacity(64)],
         }
     }
 }
