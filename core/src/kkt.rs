@@ -35,9 +35,16 @@ use crate::sparse_hessian::SparseHessian;
 type V3 = Vector3<f64>;
 
 /// Factorises and solves KKT systems, reusing the plan while the sparsity pattern holds.
-#[derive(Default)]
 pub struct KktSolver {
     plan: Option<Plan>,
+    /// Relative residual at which iterative refinement stops.
+    tolerance: f64,
+}
+
+impl Default for KktSolver {
+    fn default() -> Self {
+        Self::with_tolerance(REFINEMENT_TOLERANCE)
+    }
 }
 
 /// Where every added value goes, for one pattern of Hessian blocks and constraint rows.
@@ -56,7 +63,17 @@ struct Plan {
     symbolic: SymbolicCholesky<usize>,
     /// Expected pivot signs, in the permuted order.
     signs: Vec<i8>,
-    value_count: usize,
+    /// Buffers kept between factorisations of this pattern (the factor is 24 MB on the
+    /// (27,31) plate: allocating it afresh cost a page fault per 4 kB every time).
+    buffers: Buffers,
+}
+
+/// The matrix values, the factor and faer's scratch memory of one plan.
+struct Buffers {
+    values: Vec<f64>,
+    factor: Vec<f64>,
+    factorize_scratch: MemBuffer,
+    solve_scratch: MemBuffer,
 }
 
 fn symbolic_error(e: impl std::fmt::Debug) -> Diagnosis {
@@ -113,6 +130,8 @@ pub struct KktSolution {
     /// Pivots of the wrong sign that the factorisation replaced: 0 exactly when the matrix has
     /// the KKT inertia (n positive, m negative), i.e. H + σI is definite on the tangent space.
     pub replaced_pivots: usize,
+    /// Refinement steps taken after the first solve.
+    pub refinements: usize,
 }
 
 fn pattern(rows: &ConstraintRows) -> (Vec<u32>, Vec<usize>) {
@@ -200,6 +219,21 @@ impl Plan {
             signs[new as usize] = if old < n { 1 } else { -1 };
         }
         let (row_pattern, row_ends) = pattern(rows);
+        let SymbolicCholeskyRaw::Supernodal(supernodal_symbolic) = symbolic.raw() else {
+            unreachable!("amd_symbolic forces a supernodal factorisation")
+        };
+        let buffers = Buffers {
+            values: vec![0.0; value_count],
+            factor: vec![0.0; symbolic.len_val()],
+            factorize_scratch: MemBuffer::new(
+                supernodal::factorize_supernodal_numeric_ldlt_scratch::<usize, f64>(
+                    supernodal_symbolic,
+                    Par::Seq,
+                    Default::default(),
+                ),
+            ),
+            solve_scratch: MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)),
+        };
         Ok(Self {
             block_pattern: hessian.blocks().iter().map(|b| (b.0, b.1)).collect(),
             row_pattern,
@@ -210,7 +244,7 @@ impl Plan {
             matrix,
             symbolic,
             signs,
-            value_count,
+            buffers,
         })
     }
 
@@ -228,6 +262,15 @@ impl Plan {
 }
 
 impl KktSolver {
+    /// A solver whose iterative refinement stops at the relative residual `tolerance` (or
+    /// after three refinements).
+    pub fn with_tolerance(tolerance: f64) -> Self {
+        Self {
+            plan: None,
+            tolerance,
+        }
+    }
+
     /// Solves the KKT system for the position right-hand side `rhs` with shift `shift` (σ) and
     /// dual regularisation `dual_shift` (δ > 0).
     pub fn solve(
@@ -242,9 +285,15 @@ impl KktSolver {
         if self.plan.as_ref().is_none_or(|p| !p.fits(hessian, rows)) {
             self.plan = Some(Plan::new(hessian, rows, vertices)?);
         }
-        let plan = self.plan.as_ref().expect("set above");
+        let plan = self.plan.as_mut().expect("set above");
         let n = 3 * vertices;
-        let mut values = vec![0.0; plan.value_count];
+        let Buffers {
+            values,
+            factor,
+            factorize_scratch,
+            solve_scratch,
+        } = &mut plan.buffers;
+        values.fill(0.0);
         for (b, &(_, _, m)) in hessian.blocks().iter().enumerate() {
             for c in 0..3 {
                 for r in 0..3 {
@@ -267,9 +316,8 @@ impl KktSolver {
         for (d, &slot) in plan.diagonal_slots.iter().enumerate() {
             values[slot as usize] += if d < n { shift } else { -dual_shift };
         }
-        let matrix = SparseColMatRef::new(plan.matrix.as_ref(), &values);
+        let matrix = SparseColMatRef::new(plan.matrix.as_ref(), values);
         let symbolic = &plan.symbolic;
-        let mut factor = vec![0.0; symbolic.len_val()];
         let regularization = LdltRegularization {
             dynamic_regularization_signs: Some(&plan.signs),
             dynamic_regularization_delta: 1.0,
@@ -278,43 +326,43 @@ impl KktSolver {
         let SymbolicCholeskyRaw::Supernodal(supernodal_symbolic) = symbolic.raw() else {
             unreachable!("the plan forces a supernodal factorisation")
         };
-        let scratch = supernodal::factorize_supernodal_numeric_ldlt_scratch::<usize, f64>(
-            supernodal_symbolic,
-            Par::Seq,
-            Default::default(),
-        );
+        // (faer zeroes the factor itself before adding into it.)
         let info = supernodal::factorize_supernodal_numeric_ldlt(
-            &mut factor,
+            factor,
             matrix,
             regularization,
             supernodal_symbolic,
             Par::Seq,
-            MemStack::new(&mut MemBuffer::new(scratch)),
+            MemStack::new(factorize_scratch),
             Default::default(),
         )
         .map_err(|e| Diagnosis::SingularConstraints(format!("KKT factorisation: {e:?}")))?;
-        let ldlt = LdltRef::new(symbolic, &factor);
+        let ldlt = LdltRef::new(symbolic, factor);
         let size = n + rows.len();
         let mut b = vec![0.0; size];
         for (v, r) in rhs.iter().enumerate() {
             b[3 * v..3 * v + 3].copy_from_slice(r.as_slice());
         }
         // The solve applies the symbolic's permutation itself.
-        let solve = |x: &mut Vec<f64>| solve_in_place(&ldlt, symbolic, x);
+        let mut solve = |x: &mut [f64]| {
+            let column = faer::MatMut::from_column_major_slice_mut(x, size, 1);
+            let stack = MemStack::new(solve_scratch);
+            ldlt.solve_in_place_with_conj(Conj::No, column, Par::Seq, stack);
+        };
         let mut x = b.clone();
         solve(&mut x);
         // Iterative refinement with the same factors: the dual regularisation δ makes the
-        // factors ill-conditioned (round-off ≈ ε/δ in a plain solve), refinement removes that;
-        // it cannot repair a factorisation whose pivots were replaced (the residual stays).
+        // factors ill-conditioned (round-off ≈ ε/δ in a plain solve; each refinement contracts
+        // the residual by about 1e-4 on the plate), refinement removes that; it cannot repair a
+        // factorisation whose pivots were replaced (the residual stays).
         let mut residual = residual_vector(hessian, rows, shift, dual_shift, &x, &b);
         let scale = norm(&b).max(f64::MIN_POSITIVE);
-        for _ in 0..REFINEMENTS {
-            if norm(&residual) <= 1e-14 * scale {
-                break;
-            }
+        let mut refinements = 0;
+        while refinements < MAX_REFINEMENTS && norm(&residual) > self.tolerance * scale {
             solve(&mut residual);
             x.iter_mut().zip(&residual).for_each(|(x, d)| *x += d);
             residual = residual_vector(hessian, rows, shift, dual_shift, &x, &b);
+            refinements += 1;
         }
         let step: Vec<V3> = (0..vertices)
             .map(|v| V3::new(x[3 * v], x[3 * v + 1], x[3 * v + 2]))
@@ -326,23 +374,18 @@ impl KktSolver {
             multipliers,
             residual,
             replaced_pivots: info.dynamic_regularization_count,
+            refinements,
         })
     }
 }
 
-fn solve_in_place(
-    ldlt: &LdltRef<'_, usize, f64>,
-    symbolic: &SymbolicCholesky<usize>,
-    x: &mut [f64],
-) {
-    let size = x.len();
-    let column = faer::MatMut::from_column_major_slice_mut(x, size, 1);
-    let mut buffer = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
-    ldlt.solve_in_place_with_conj(Conj::No, column, Par::Seq, MemStack::new(&mut buffer));
-}
+/// Refinement steps after the first solve, at most.
+const MAX_REFINEMENTS: usize = 3;
 
-/// Refinement steps after the first solve.
-const REFINEMENTS: usize = 3;
+/// The default relative KKT residual at which refinement stops: a Newton step needs no more
+/// (inexact Newton keeps its quadratic rate while the residual is below the gradient's norm),
+/// and it is 1e4 below `sparse_newton`'s test for a failed factorisation (1e-6).
+pub const REFINEMENT_TOLERANCE: f64 = 1e-10;
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -445,5 +488,54 @@ mod tests {
             assert!((solution.multipliers[1] - expected[n + 1]).abs() < 1e-12);
             assert!(solution.residual < 1e-13, "{}", solution.residual);
         }
+    }
+
+    /// Nearly parallel rows with a small dual shift δ: the Schur complement J H⁻¹ Jᵀ has an
+    /// eigenvalue ≈ 1e-12 < δ, the multiplier pivots are ≈ −δ and a plain solve leaves a
+    /// relative residual ≈ 5e-6 (round-off ≈ ε·|K|/δ). Refinement must then run and stop as
+    /// soon as the residual is within the tolerance asked for; a tighter tolerance must take
+    /// more refinements and reach a smaller residual. (The residual is computed apart from the
+    /// factors, from the blocks and rows themselves.)
+    #[test]
+    fn refinement_runs_until_the_requested_residual() {
+        let mut h = SparseHessian::new();
+        for v in 0..3u32 {
+            let diagonal = V3::new(1.0, 1e3, 1e-3) * (1.0 + v as f64);
+            h.add(v, v, Matrix3::from_diagonal(&diagonal));
+        }
+        h.add(
+            1,
+            0,
+            Matrix3::from_fn(|r, c| 0.1 * (r as f64 - c as f64 + 0.5)),
+        );
+        let mut rows = ConstraintRows::new();
+        rows.push(0.0, [(0, V3::new(1.0, 1.0, 0.3)), (1, V3::x())]);
+        rows.push(0.0, [(0, V3::new(1.0, 1.0 + 1e-6, 0.3)), (1, V3::x())]);
+        rows.push(0.0, [(2, V3::new(0.0, 2.0, 1.0))]);
+        let rhs = vec![
+            V3::new(1.0, -2.0, 0.5),
+            V3::new(0.3, 0.0, 1.0),
+            V3::new(0.1, 0.7, -0.2),
+        ];
+        let solve = |tolerance: f64| {
+            let mut solver = KktSolver::with_tolerance(tolerance);
+            solver.solve(&h, &rows, 0.0, 1e-10, &rhs).unwrap()
+        };
+        let plain = solve(1.0);
+        assert_eq!(plain.refinements, 0);
+        assert!(
+            plain.residual > 1e-7,
+            "plain solve already exact: {}",
+            plain.residual
+        );
+        let loose = solve(1e-10);
+        let tight = solve(1e-15);
+        assert!(
+            loose.refinements >= 1 && loose.residual <= 1e-10,
+            "{}",
+            loose.residual
+        );
+        assert!(tight.residual <= 1e-15, "{}", tight.residual);
+        assert!(tight.refinements > loose.refinements);
     }
 }
