@@ -30,6 +30,7 @@ use serde::Deserialize;
 use super::laplacian_preconditioner::LaplacianPreconditioner;
 use super::measure::{axpy, difference, dot, require_below, Measured};
 use super::step_check::restore_and_check;
+use super::two_loop::{self, Pair};
 
 type V3 = Vector3<f64>;
 
@@ -112,14 +113,6 @@ impl LbfgsParams {
     }
 }
 
-/// One stored curvature pair with ρ = 1/(sᵀy), and P⁻¹y when preconditioned (else empty).
-struct Pair {
-    s: Vec<V3>,
-    y: Vec<V3>,
-    rho: f64,
-    hy: Vec<V3>,
-}
-
 /// A trial point that passed the line search: the state, its measurement, the step length.
 struct Accepted {
     x: Vec<V3>,
@@ -175,30 +168,6 @@ impl Lbfgs {
             self.preconditioner = Some(p);
         }
         Ok(())
-    }
-
-    /// d = −H g by the two-loop recursion; `hg` is P⁻¹g when preconditioned.
-    fn direction(&self, g: &[V3], hg: Option<&[V3]>) -> Vec<V3> {
-        let mut q = g.to_vec();
-        let mut a = Vec::with_capacity(self.pairs.len());
-        for pair in self.pairs.iter().rev() {
-            let ai = pair.rho * dot(&pair.s, &q);
-            axpy(&mut q, -ai, &pair.y);
-            a.push(ai);
-        }
-        if let Some(hg) = hg {
-            // P⁻¹q by linearity, P⁻¹g − Σ aᵢ P⁻¹yᵢ from the stored products: no solve here.
-            q = hg.to_vec();
-            for (pair, ai) in self.pairs.iter().rev().zip(&a) {
-                axpy(&mut q, -ai, &pair.hy);
-            }
-        }
-        q.iter_mut().for_each(|v| *v *= -self.gamma);
-        for (pair, ai) in self.pairs.iter().zip(a.into_iter().rev()) {
-            let b = pair.rho * dot(&pair.y, &q);
-            axpy(&mut q, -ai - b, &pair.s);
-        }
-        q
     }
 
     /// Stores the pair (s, y) unless sᵀy ≤ 0, dropping the oldest beyond `memory`; `hy` is
@@ -367,7 +336,7 @@ impl Solver for Lbfgs {
             let current = self.current.as_ref().expect("initialize() runs first");
             let g: Vec<V3> = current.force.iter().map(|f| -f).collect();
             let hg = self.preconditioned_gradient.as_deref();
-            let mut d = self.direction(&g, hg);
+            let mut d = two_loop::direction(&self.pairs, self.gamma, &g, hg);
             system.project_to(&state.positions, &mut d, DIRECTION_TOLERANCE)?;
             let descent = dot(&g, &d) < 0.0 && d.iter().all(|v| v.iter().all(|c| c.is_finite()));
             if !descent {

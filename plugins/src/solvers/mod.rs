@@ -25,5 +25,7 @@ pub mod step_check;
 /// Test scenes and a volume-checking relaxation loop shared by the solver tests.
 #[cfg(test)]
 mod test_scenes;
+/// The L-BFGS two-loop recursion, its passes over the fields fused.
+mod two_loop;
 /// A sparse Cholesky factor applied to fields of 3-vectors (the preconditioner's solves).
 pub mod v3_cholesky;
