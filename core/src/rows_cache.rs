@@ -7,6 +7,7 @@
 //! cleared), so reusing them while the positions are bitwise unchanged changes no result.
 
 use std::ops::Range;
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 
@@ -18,8 +19,11 @@ use crate::projection::{GramFactor, GramMatrix};
 pub(crate) struct RowsCache {
     valid: bool,
     positions: Vec<Vector3<f64>>,
-    /// The rows at `positions`.
-    pub(crate) rows: ConstraintRows,
+    /// The rows at `positions` (shared with the warm state when that was taken here, so
+    /// keeping it copies nothing).
+    pub(crate) rows: Arc<ConstraintRows>,
+    /// A row buffer handed back by an earlier warm state, reused by the next entry.
+    spare: Option<ConstraintRows>,
     /// Each constraint's row range in `rows`.
     pub(crate) ranges: Vec<Range<usize>>,
     /// The Gram factor of `rows`, if computed.
@@ -34,7 +38,7 @@ pub(crate) struct RowsCache {
 /// The rows and Gram matrix at one earlier configuration.
 pub(crate) struct Warm {
     /// The rows there.
-    pub(crate) rows: ConstraintRows,
+    pub(crate) rows: Arc<ConstraintRows>,
     /// Their Gram matrix, factorised or assembled.
     pub(crate) gram: WarmGram,
 }
@@ -87,13 +91,76 @@ impl RowsCache {
         self.gram = None;
         self.positions.clear();
         self.positions.extend_from_slice(x);
-        self.rows.clear();
+        if Arc::get_mut(&mut self.rows).is_none() {
+            // The warm state holds the last rows: fill another buffer.
+            self.rows = Arc::new(self.spare.take().unwrap_or_default());
+        }
+        let rows = Arc::get_mut(&mut self.rows).expect("not shared");
+        rows.clear();
         self.ranges.clear();
-        (&mut self.rows, &mut self.ranges)
+        (rows, &mut self.ranges)
+    }
+
+    /// Makes the cached rows, with their Gram matrix `gram`, the warm state; the rows of the
+    /// warm state it replaces become the spare buffer if nothing else holds them.
+    pub(crate) fn keep_warm(&mut self, gram: WarmGram) {
+        let rows = Arc::clone(&self.rows);
+        if let Some(old) = self.warm.replace(Warm { rows, gram }) {
+            if let Ok(buffer) = Arc::try_unwrap(old.rows) {
+                self.spare = Some(buffer);
+            }
+        }
     }
 
     /// Marks the entry begun last as complete.
     pub(crate) fn validate(&mut self) {
         self.valid = true;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::projection::GramSolver;
+
+    /// Fills a new cache entry at a state labelled `t`: one row whose residual and gradient
+    /// are `t`.
+    fn enter(cache: &mut RowsCache, t: f64) {
+        let x = [Vector3::new(t, 0.0, 0.0)];
+        let (rows, ranges) = cache.begin(&x);
+        rows.push(t, [(0, Vector3::new(1.0 + t, 0.0, 0.0))]);
+        ranges.push(0..1);
+        cache.validate();
+    }
+
+    fn warm_residual(cache: &RowsCache) -> f64 {
+        cache.warm.as_ref().expect("warm").rows.residuals[0]
+    }
+
+    /// The warm state shares the cached rows instead of copying them: a later entry must not
+    /// write into them, and the buffer of a warm state that was replaced is filled again.
+    #[test]
+    fn the_warm_rows_survive_later_entries_and_their_buffer_is_reused() {
+        let mut cache = RowsCache::default();
+        let gram = |cache: &RowsCache| {
+            WarmGram::Matrix(GramSolver::default().assemble(&cache.rows).unwrap())
+        };
+        enter(&mut cache, 1.0);
+        cache.keep_warm(gram(&cache));
+        enter(&mut cache, 2.0);
+        assert_eq!(warm_residual(&cache), 1.0);
+        assert_eq!(cache.rows.residuals[0], 2.0);
+        cache.keep_warm(gram(&cache));
+        assert_eq!(warm_residual(&cache), 2.0);
+        // The state-1 buffer came back as the spare; the next entry fills it.
+        enter(&mut cache, 3.0);
+        assert_eq!(warm_residual(&cache), 2.0);
+        assert_eq!(cache.rows.residuals[0], 3.0);
+        assert!(cache.spare.is_none());
+        assert_eq!(cache.rows.residuals.len(), 1);
+        assert_ne!(
+            Arc::as_ptr(&cache.rows),
+            Arc::as_ptr(&cache.warm.as_ref().unwrap().rows)
+        );
     }
 }

@@ -309,7 +309,7 @@ impl System {
         let clock = Instant::now();
         let result = self.cache_factor(x).map(|()| {
             let factor = self.cache.factor.clone().expect("cached above");
-            TangentProjector::new(self.cache.rows.clone(), factor)
+            TangentProjector::new(ConstraintRows::clone(&self.cache.rows), factor)
         });
         self.profile.project.add(clock);
         result

@@ -9,7 +9,7 @@ use crate::error::Diagnosis;
 use crate::gram_cg::solve_jacobi_cg;
 use crate::profile::Profile;
 use crate::projection::GramMatrix;
-use crate::rows_cache::{Warm, WarmGram};
+use crate::rows_cache::WarmGram;
 
 /// Relative residual |Jf − Gλ| / |Jf| to which a projection's multipliers are solved. That
 /// residual is J applied to the projected field, i.e. the normal component a projection leaves:
@@ -48,17 +48,11 @@ impl System {
         if self.cache.factor.is_none() {
             let clock = Instant::now();
             let factor = self.gram.factorize(&self.cache.rows)?;
-            self.keep_warm(WarmGram::Factor(factor.clone()));
+            self.cache.keep_warm(WarmGram::Factor(factor.clone()));
             self.cache.factor = Some(factor);
             self.profile.factorize.add(clock);
         }
         Ok(())
-    }
-
-    /// Keeps the cached rows with their Gram matrix as the warm state for later chord steps.
-    fn keep_warm(&mut self, gram: WarmGram) {
-        let rows = self.cache.rows.clone();
-        self.cache.warm = Some(Warm { rows, gram });
     }
 
     /// Solves G λ = `rhs` in place for the Gram matrix of the rows at `x` (which the cache must
@@ -81,7 +75,7 @@ impl System {
             if self.cache.gram.is_none() {
                 let clock = Instant::now();
                 let gram = self.gram.assemble(&self.cache.rows)?;
-                self.keep_warm(WarmGram::Matrix(gram.clone()));
+                self.cache.keep_warm(WarmGram::Matrix(gram.clone()));
                 self.cache.gram = Some(gram);
                 self.profile.assemble.add(clock);
             }
