@@ -15,4 +15,6 @@ pub mod volume;
 
 pub use face::{area, area_with_gradient, centroid, unit_normal, vector_area};
 pub use sheets::{cell_heights, sheet_measure, SheetMeasure};
-pub use volume::{cell_centre_of_mass, cell_vertex_mean, cell_volume, cell_volume_with_gradient};
+pub use volume::{
+    cell_centre_of_mass, cell_vertex_mean, cell_volume, cell_volume_with_gradient, cell_volumes,
+};

@@ -1,9 +1,11 @@
 //! Cell volume from the centroid-fan triangulation of its faces, and its exact gradient.
 
 use nalgebra::Vector3;
+use rayon::prelude::*;
 
 use super::face;
 use crate::mesh::MeshIndex;
+use crate::parallel::CHUNK;
 
 type V3 = Vector3<f64>;
 
@@ -32,6 +34,54 @@ pub fn cell_volume(index: &MeshIndex, positions: &[V3], cell: usize) -> f64 {
             }
         })
         .sum()
+}
+
+/// Every cell's volume, bitwise [`cell_volume`]'s: each face's centroid and vector area are
+/// computed once, not once for each of the (up to two) cells that share it, and each cell then
+/// sums ±(c_f − o)·S_f / 3 over its faces in the same order. Faces, then cells, run in parallel
+/// chunks of [`CHUNK`] from that many on (each item by the same sequential code: the same bits
+/// for any thread count).
+pub fn cell_volumes(index: &MeshIndex, positions: &[V3]) -> Vec<f64> {
+    let face_term = |points: &mut Vec<V3>, f: usize| {
+        index.face_points(f, positions, points);
+        (face::centroid(points), face::vector_area(points))
+    };
+    let faces = index.face_count();
+    let terms: Vec<(V3, V3)> = if faces < CHUNK {
+        let mut points = Vec::with_capacity(8);
+        (0..faces).map(|f| face_term(&mut points, f)).collect()
+    } else {
+        (0..faces)
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map_init(|| Vec::with_capacity(8), face_term)
+            .collect()
+    };
+    let volume = |c: usize| -> f64 {
+        let o = origin(index, positions, c);
+        index
+            .cell_faces(c)
+            .map(|(f, reversed)| {
+                let (centroid, area) = terms[f];
+                let term = (centroid - o).dot(&area) / 3.0;
+                if reversed {
+                    -term
+                } else {
+                    term
+                }
+            })
+            .sum()
+    };
+    let cells = index.cell_count();
+    if cells < CHUNK {
+        (0..cells).map(volume).collect()
+    } else {
+        (0..cells)
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map(volume)
+            .collect()
+    }
 }
 
 /// Volume of `cell` and its gradient, `gradient[k]` being ∂V/∂r for vertex `index.cell_vertices(cell)[k]`.

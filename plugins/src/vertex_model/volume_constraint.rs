@@ -6,16 +6,12 @@
 //! along the gradients (paper, supplement IV).
 
 use epivm_core::geometry::face_hessian::volume_term_hessian;
-use epivm_core::geometry::{cell_volume, cell_volume_with_gradient};
+use epivm_core::geometry::{cell_volume, cell_volume_with_gradient, cell_volumes};
 use epivm_core::prelude::*;
-use rayon::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::properties::TARGET_VOLUME;
-
-/// Below this many cells the volumes are summed serially (waking a worker costs more).
-const PARALLEL_CELLS: usize = 256;
 
 /// Exact conservation of each cell's volume at `target_volume` (default 1).
 #[derive(Debug)]
@@ -77,18 +73,11 @@ impl Constraint for VolumeConstraint {
         });
     }
 
-    /// The volumes alone, cell by cell in parallel (each cell by the same sequential code, in
-    /// cell order: bitwise the same for any thread count).
+    /// The volumes alone ([`cell_volumes`]: each face's centroid and vector area once, faces
+    /// and cells in parallel; bitwise [`cell_volume`]'s for any thread count).
     fn residuals(&self, config: &Configuration, residuals: &mut Vec<f64>) {
-        let (index, x) = (config.index, config.positions);
-        let residual = |c: usize| cell_volume(index, x, c) - self.targets[c];
-        let cells = index.cell_count();
-        if cells < PARALLEL_CELLS {
-            residuals.extend((0..cells).map(residual));
-        } else {
-            let chunks = (0..cells).into_par_iter().with_min_len(PARALLEL_CELLS);
-            residuals.par_extend(chunks.map(residual));
-        }
+        let volumes = cell_volumes(config.index, config.positions);
+        residuals.extend(volumes.iter().zip(&self.targets).map(|(v, t)| v - t));
     }
 
     /// Σ_c w_c ∇²V_c: each face's volume term (trilinear in vertex, vertex and centroid) taken
@@ -183,6 +172,43 @@ mod tests {
         for c in 0..index.cell_count() {
             let v = epivm_core::geometry::cell_volume(&index, &x, c);
             assert!((v - 1.0).abs() < 1e-12, "cell {c}: V = {v}");
+        }
+    }
+
+    /// The residuals come from `cell_volumes` (each face's terms once); they must be bitwise
+    /// the per-cell `cell_volume` sums, on the serial path (fewer than 256 faces and cells) and
+    /// on the parallel one, for one and for two threads.
+    #[test]
+    fn residuals_are_bitwise_the_per_cell_volumes_on_one_and_two_threads() {
+        for (nx, ny) in [(2, 2), (18, 16)] {
+            let population = HexPlate::new(nx, ny, 1.0).generate(0).unwrap();
+            let index = MeshIndex::build(&population.mesh);
+            let mut rng = SplitMix64::new(3);
+            let x: Vec<_> = index
+                .gather_positions(&population.mesh)
+                .iter()
+                .map(|p| p + rng.vector(0.05))
+                .collect();
+            let mut constraint = VolumeConstraint::with_default_tolerance();
+            constraint.setup(&population, &index, &x).unwrap();
+            let config = Configuration {
+                index: &index,
+                positions: &x,
+            };
+            let expected: Vec<u64> = (0..index.cell_count())
+                .map(|c| (cell_volume(&index, &x, c) - constraint.targets[c]).to_bits())
+                .collect();
+            for threads in [1, 2] {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let mut residuals = Vec::new();
+                pool.install(|| constraint.residuals(&config, &mut residuals));
+                let bits: Vec<u64> = residuals.iter().map(|r| r.to_bits()).collect();
+                assert_eq!(bits, expected, "({nx}, {ny}) plate, {threads} threads");
+                assert!(residuals.iter().any(|r| r.abs() > 1e-6), "no perturbation");
+            }
         }
     }
 }
