@@ -177,9 +177,10 @@ mod tests {
 
     /// The residuals come from `cell_volumes` (each face's terms once); they must be bitwise
     /// the per-cell `cell_volume` sums, on the serial path (fewer than 256 faces and cells) and
-    /// on the parallel one, for one and for two threads.
+    /// on the parallel one. (That they do not depend on the thread count is
+    /// `restore_tests::residuals_alone_equal_the_rows_residuals_and_do_not_depend_on_the_thread_count`.)
     #[test]
-    fn residuals_are_bitwise_the_per_cell_volumes_on_one_and_two_threads() {
+    fn residuals_are_bitwise_the_per_cell_volumes() {
         for (nx, ny) in [(2, 2), (18, 16)] {
             let population = HexPlate::new(nx, ny, 1.0).generate(0).unwrap();
             let index = MeshIndex::build(&population.mesh);
@@ -198,17 +199,11 @@ mod tests {
             let expected: Vec<u64> = (0..index.cell_count())
                 .map(|c| (cell_volume(&index, &x, c) - constraint.targets[c]).to_bits())
                 .collect();
-            for threads in [1, 2] {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .unwrap();
-                let mut residuals = Vec::new();
-                pool.install(|| constraint.residuals(&config, &mut residuals));
-                let bits: Vec<u64> = residuals.iter().map(|r| r.to_bits()).collect();
-                assert_eq!(bits, expected, "({nx}, {ny}) plate, {threads} threads");
-                assert!(residuals.iter().any(|r| r.abs() > 1e-6), "no perturbation");
-            }
+            let mut residuals = Vec::new();
+            constraint.residuals(&config, &mut residuals);
+            let bits: Vec<u64> = residuals.iter().map(|r| r.to_bits()).collect();
+            assert_eq!(bits, expected, "({nx}, {ny}) plate");
+            assert!(residuals.iter().any(|r| r.abs() > 1e-6), "no perturbation");
         }
     }
 }
