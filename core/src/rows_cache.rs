@@ -123,8 +123,7 @@ mod tests {
     use super::*;
     use crate::projection::GramSolver;
 
-    /// Fills a new cache entry at a state labelled `t`: one row whose residual and gradient
-    /// are `t`.
+    /// Fills a new cache entry at a state labelled `t`: one row with residual `t`.
     fn enter(cache: &mut RowsCache, t: f64) {
         let x = [Vector3::new(t, 0.0, 0.0)];
         let (rows, ranges) = cache.begin(&x);
