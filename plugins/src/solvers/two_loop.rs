@@ -50,14 +50,7 @@ pub(super) fn direction(
             let ai = pair.rho * s_dot_q;
             a.push(ai);
             match newest_first.get(k + 1) {
-                Some(next) => {
-                    let mut sum = SUM_START;
-                    for ((q, y), s) in q.iter_mut().zip(&pair.y).zip(&next.s) {
-                        *q += y * -ai;
-                        sum += s.dot(q);
-                    }
-                    s_dot_q = sum;
-                }
+                Some(next) => s_dot_q = axpy_then_dot(&mut q, -ai, &pair.y, &next.s),
                 // P⁻¹q is formed from P⁻¹g below: this q is not used again.
                 None if hg.is_some() => {}
                 None => axpy(&mut q, -ai, &pair.y),
@@ -98,18 +91,22 @@ pub(super) fn direction(
         let b = pair.rho * y_dot_q;
         let c = -ai - b;
         match oldest_first.get(k + 1) {
-            Some(next) => {
-                let mut sum = SUM_START;
-                for ((q, s), y) in q.iter_mut().zip(&pair.s).zip(&next.y) {
-                    *q += s * c;
-                    sum += y.dot(q);
-                }
-                y_dot_q = sum;
-            }
+            Some(next) => y_dot_q = axpy_then_dot(&mut q, c, &pair.s, &next.y),
             None => axpy(&mut q, c, &pair.s),
         }
     }
     q
+}
+
+/// q ← q + c·b, returning nextᵀq for the updated q, in one pass: bitwise `axpy(q, c, b)`
+/// followed by `dot(next, q)`.
+fn axpy_then_dot(q: &mut [V3], c: f64, b: &[V3], next: &[V3]) -> f64 {
+    let mut sum = SUM_START;
+    for ((q, b), n) in q.iter_mut().zip(b).zip(next) {
+        *q += b * c;
+        sum += n.dot(q);
+    }
+    sum
 }
 
 #[cfg(test)]
