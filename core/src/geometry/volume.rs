@@ -4,6 +4,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::face;
+use super::face_terms::FaceTerms;
 use crate::mesh::MeshIndex;
 use crate::parallel::CHUNK;
 
@@ -42,28 +43,13 @@ pub fn cell_volume(index: &MeshIndex, positions: &[V3], cell: usize) -> f64 {
 /// chunks of [`CHUNK`] from that many on (each item by the same sequential code: the same bits
 /// for any thread count).
 pub fn cell_volumes(index: &MeshIndex, positions: &[V3]) -> Vec<f64> {
-    let face_term = |points: &mut Vec<V3>, f: usize| {
-        index.face_points(f, positions, points);
-        (face::centroid(points), face::vector_area(points))
-    };
-    let faces = index.face_count();
-    let terms: Vec<(V3, V3)> = if faces < CHUNK {
-        let mut points = Vec::with_capacity(8);
-        (0..faces).map(|f| face_term(&mut points, f)).collect()
-    } else {
-        (0..faces)
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .map_init(|| Vec::with_capacity(8), face_term)
-            .collect()
-    };
+    let terms = FaceTerms::new(index, positions);
     let volume = |c: usize| -> f64 {
         let o = origin(index, positions, c);
         index
             .cell_faces(c)
             .map(|(f, reversed)| {
-                let (centroid, area) = terms[f];
-                let term = (centroid - o).dot(&area) / 3.0;
+                let term = (terms.centroid[f] - o).dot(&terms.area[f]) / 3.0;
                 if reversed {
                     -term
                 } else {
@@ -115,6 +101,39 @@ pub fn cell_volume_with_gradient(
     volume
 }
 
+/// [`cell_volume_with_gradient`] from faces' shared terms (`terms` built
+/// [`with_differences`](FaceTerms::with_differences) at the same positions): bitwise the same
+/// volume and gradient, without recomputing a face for each cell that shares it.
+pub fn cell_volume_with_gradient_from(
+    terms: &FaceTerms,
+    index: &MeshIndex,
+    positions: &[V3],
+    cell: usize,
+    gradient: &mut Vec<V3>,
+) -> f64 {
+    gradient.clear();
+    gradient.resize(index.cell_vertices(cell).len(), V3::zeros());
+    let o = origin(index, positions, cell);
+    let mut volume = 0.0;
+    let (slots, mut next) = (index.cell_face_local_vertices(cell), 0);
+    for (f, reversed) in index.cell_faces(cell) {
+        let differences = terms.differences(index, f);
+        let n = differences.len();
+        let sign = if reversed { -1.0 } else { 1.0 };
+        // face::volume_term_with_gradient's operations, in its order, on the shared terms.
+        let area = terms.area[f];
+        let arm = terms.centroid[f] - o;
+        volume += sign * (arm.dot(&area) / 3.0);
+        let share = area / n as f64;
+        for (&k, d) in slots[next..next + n].iter().zip(differences) {
+            let g = (0.5 * d.cross(&arm) + share) / 3.0;
+            gradient[k as usize] += sign * g;
+        }
+        next += n;
+    }
+    volume
+}
+
 /// Mean of a cell's vertices (not the centre of mass; see `cell_centre_of_mass`).
 pub fn cell_vertex_mean(index: &MeshIndex, positions: &[V3], cell: usize) -> V3 {
     let vertices = index.cell_vertices(cell);
@@ -142,7 +161,7 @@ pub fn cell_centre_of_mass(index: &MeshIndex, positions: &[V3], cell: usize) -> 
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::mesh::{FaceKind, Mesh, OrientedFace};
     use crate::testing::{check_gradient, SplitMix64};

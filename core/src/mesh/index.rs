@@ -164,6 +164,15 @@ impl MeshIndex {
         &self.face_vertex_ids[self.face_offsets[f] as usize..self.face_offsets[f + 1] as usize]
     }
 
+    /// Where face `f`'s vertices lie among all faces' vertices listed face after face: `f`'s
+    /// vertex slots, for per-face-vertex buffers. For `f` = [`Self::face_count`] the range is
+    /// empty and starts at the total number of slots.
+    pub fn face_vertex_range(&self, f: usize) -> std::ops::Range<usize> {
+        let start = self.face_offsets[f] as usize;
+        let end = self.face_offsets.get(f + 1).map_or(start, |&e| e as usize);
+        start..end
+    }
+
     /// The faces of cell `c` with their `reversed` flags.
     pub fn cell_faces(&self, c: usize) -> impl Iterator<Item = (usize, bool)> + '_ {
         let range = self.cell_offsets[c] as usize..self.cell_offsets[c + 1] as usize;

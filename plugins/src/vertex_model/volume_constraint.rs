@@ -6,7 +6,7 @@
 //! along the gradients (paper, supplement IV).
 
 use epivm_core::geometry::face_hessian::volume_term_hessian;
-use epivm_core::geometry::{cell_volume, cell_volume_with_gradient, cell_volumes};
+use epivm_core::geometry::{cell_volume, cell_volume_with_gradient_from, cell_volumes, FaceTerms};
 use epivm_core::prelude::*;
 use schemars::JsonSchema;
 use serde::Deserialize;
@@ -56,12 +56,16 @@ impl Constraint for VolumeConstraint {
         Ok(())
     }
 
+    /// The volumes and their gradients, bitwise `cell_volume_with_gradient`'s: each face's
+    /// centroid, vector area and neighbour differences are computed once ([`FaceTerms`]), then
+    /// each cell's row is written in place, in parallel chunks (no per-cell allocation or copy).
     fn evaluate(&self, config: &Configuration, rows: &mut ConstraintRows) {
         let index = config.index;
-        // Each cell's row is written in place, in parallel chunks (no per-cell allocation or copy).
+        let terms = FaceTerms::with_differences(index, config.positions);
         let lengths = (0..index.cell_count()).map(|c| index.cell_vertices(c).len());
         rows.push_rows_parallel(lengths, |c, scratch, out| {
-            let volume = cell_volume_with_gradient(index, config.positions, c, scratch);
+            let volume =
+                cell_volume_with_gradient_from(&terms, index, config.positions, c, scratch);
             for ((entry, &v), g) in out
                 .iter_mut()
                 .zip(index.cell_vertices(c))
@@ -150,6 +154,7 @@ impl VolumeConstraint {
 mod tests {
     use super::*;
     use crate::generators::hex_plate::HexPlate;
+    use epivm_core::geometry::cell_volume_with_gradient;
     use epivm_core::testing::SplitMix64;
 
     #[test]
@@ -175,12 +180,13 @@ mod tests {
         }
     }
 
-    /// The residuals come from `cell_volumes` (each face's terms once); they must be bitwise
-    /// the per-cell `cell_volume` sums, on the serial path (fewer than 256 faces and cells) and
-    /// on the parallel one. (That they do not depend on the thread count is
+    /// The residuals come from `cell_volumes` and the rows from `cell_volume_with_gradient_from`
+    /// (each face's terms once); they must be bitwise the per-cell `cell_volume` sums and
+    /// `cell_volume_with_gradient` rows, on the serial path (fewer than 256 faces and cells)
+    /// and on the parallel one. (That they do not depend on the thread count is
     /// `restore_tests::residuals_alone_equal_the_rows_residuals_and_do_not_depend_on_the_thread_count`.)
     #[test]
-    fn residuals_are_bitwise_the_per_cell_volumes() {
+    fn residuals_and_rows_are_bitwise_the_per_cell_volumes_and_gradients() {
         for (nx, ny) in [(2, 2), (18, 16)] {
             let population = HexPlate::new(nx, ny, 1.0).generate(0).unwrap();
             let index = MeshIndex::build(&population.mesh);
@@ -204,6 +210,26 @@ mod tests {
             let bits: Vec<u64> = residuals.iter().map(|r| r.to_bits()).collect();
             assert_eq!(bits, expected, "({nx}, {ny}) plate");
             assert!(residuals.iter().any(|r| r.abs() > 1e-6), "no perturbation");
+            // The rows (from the shared face terms): bitwise the per-cell volume and gradient.
+            let mut rows = ConstraintRows::new();
+            constraint.evaluate(&config, &mut rows);
+            let row_bits: Vec<u64> = rows.residuals.iter().map(|r| r.to_bits()).collect();
+            assert_eq!(row_bits, expected, "({nx}, {ny}) plate rows");
+            for c in 0..index.cell_count() {
+                let mut gradient = Vec::new();
+                cell_volume_with_gradient(&index, &x, c, &mut gradient);
+                let expected: Vec<_> = index
+                    .cell_vertices(c)
+                    .iter()
+                    .copied()
+                    .zip(gradient)
+                    .collect();
+                assert_eq!(
+                    rows.row(c),
+                    &expected[..],
+                    "cell {c} of the ({nx}, {ny}) plate"
+                );
+            }
         }
     }
 }
