@@ -95,7 +95,10 @@ pub fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     }
-    let result = match cli.command {
+    // The command runs on a worker of the pool, not on the main thread: a parallel region then
+    // starts from inside the pool (its caller works on its own chunks while the others steal)
+    // instead of queueing a job, blocking the main thread and waking it when the pool is done.
+    let result = rayon::scope(|_| match cli.command {
         Command::Run(args) => commands::run::run(args),
         Command::Check(args) => commands::check::check(args),
         Command::Plugins(args) => commands::plugins::plugins(args),
@@ -104,7 +107,7 @@ pub fn main() -> ExitCode {
         Command::Reproduce(args) => commands::reproduce::reproduce(args),
         Command::Sweep(args) => commands::sweep::sweep(args),
         Command::SceneHelp(args) => commands::scene_help::scene_help(args),
-    };
+    });
     match result {
         Ok(code) => code,
         Err(e) => {
