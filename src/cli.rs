@@ -78,22 +78,25 @@ fn arguments() -> Vec<std::ffi::OsString> {
     args
 }
 
+/// Stack of each rayon worker: 8 MiB, the main thread's on Linux, since commands run on a worker.
+const WORKER_STACK_BYTES: usize = 8 << 20;
+
 /// Runs the command line of the process (`std::env::args`) and returns its exit code.
 pub fn main() -> ExitCode {
     die_quietly_on_a_closed_pipe();
     let cli = Cli::parse_from(arguments());
+    // The pool's workers get the main thread's stack size: the command runs on one of them.
+    let mut pool = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK_BYTES);
     if let Some(threads) = cli.threads {
         if threads == 0 || threads > MAX_THREADS {
             eprintln!("error: --threads: must be between 1 and {MAX_THREADS}, got {threads}");
             return ExitCode::from(2);
         }
-        if let Err(e) = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build_global()
-        {
-            eprintln!("error: --threads: {e}");
-            return ExitCode::from(2);
-        }
+        pool = pool.num_threads(threads);
+    }
+    if let Err(e) = pool.build_global() {
+        eprintln!("error: the thread pool: {e}");
+        return ExitCode::from(2);
     }
     // The command runs on a worker of the pool, not on the main thread: a parallel region then
     // starts from inside the pool (its caller works on its own chunks while the others steal)
