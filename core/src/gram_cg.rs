@@ -20,8 +20,10 @@ pub struct CgOutcome {
     pub converged: bool,
 }
 
+/// Σ aᵢbᵢ in index order, from −0.0 as the standard library's float sum starts (the fused
+/// pass of `solve_jacobi_cg` sums the same way).
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    a.iter().zip(b).fold(-0.0, |sum, (x, y)| sum + x * y)
 }
 
 /// Solves G λ = `rhs` in place, from λ₀ = D⁻¹b (D the diagonal of G), to
@@ -56,15 +58,15 @@ pub fn solve_jacobi_cg(
     let mut q = vec![0.0; b.len()];
     gram.times(lambda, &mut q);
     let mut r: Vec<f64> = b.iter().zip(&q).map(|(b, q)| b - q).collect();
-    let mut z: Vec<f64> = r
+    let mut p: Vec<f64> = r
         .iter()
         .zip(&inverse_diagonal)
         .map(|(r, d)| r * d)
         .collect();
-    let mut p = z.clone();
-    let mut rz = dot(&r, &z);
+    let mut rz = dot(&r, &p);
+    let mut rr = dot(&r, &r);
     loop {
-        if dot(&r, &r).sqrt() <= goal {
+        if rr.sqrt() <= goal {
             outcome.converged = true;
             return outcome;
         }
@@ -78,17 +80,23 @@ pub fn solve_jacobi_cg(
             return outcome;
         }
         let alpha = rz / pq;
-        for ((l, r), (p, q)) in lambda.iter_mut().zip(&mut r).zip(p.iter().zip(&q)) {
+        // One pass: the update of λ and r, the preconditioned residual z = D⁻¹r (kept in q,
+        // whose product is used up) and both of its dot products, each summed in index order
+        // as `dot` sums (the same bits as separate passes).
+        let (mut rz_next, mut rr_next) = (-0.0, -0.0);
+        let updates = lambda.iter_mut().zip(r.iter_mut());
+        let directions = p.iter().zip(q.iter_mut()).zip(&inverse_diagonal);
+        for ((l, r), ((p, q), d)) in updates.zip(directions) {
             *l += alpha * p;
-            *r -= alpha * q;
+            *r -= alpha * *q;
+            let z = *r * d;
+            *q = z;
+            rz_next += *r * z;
+            rr_next += *r * *r;
         }
-        for ((z, r), d) in z.iter_mut().zip(&r).zip(&inverse_diagonal) {
-            *z = r * d;
-        }
-        let rz_next = dot(&r, &z);
         let beta = rz_next / rz;
-        rz = rz_next;
-        for (p, z) in p.iter_mut().zip(&z) {
+        (rz, rr) = (rz_next, rr_next);
+        for (p, z) in p.iter_mut().zip(&q) {
             *p = z + beta * *p;
         }
     }
@@ -174,5 +182,60 @@ mod tests {
         let gram = GramSolver::default().assemble(&singular).unwrap();
         let mut lambda = vec![1.0; 4];
         assert!(!solve_jacobi_cg(&gram, &mut lambda, 1e-14, 50).converged);
+    }
+
+    /// Textbook Jacobi-preconditioned CG, one vector operation per pass, from the same start:
+    /// the reference for the fused pass's bits.
+    fn textbook_cg(gram: &GramMatrix, b: &[f64], tolerance: f64) -> (Vec<f64>, usize) {
+        let sum = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
+        let d: Vec<f64> = gram.diagonal().iter().map(|d| 1.0 / d).collect();
+        let mut lambda: Vec<f64> = b.iter().zip(&d).map(|(b, d)| b * d).collect();
+        let mut q = vec![0.0; b.len()];
+        gram.times(&lambda, &mut q);
+        let mut r: Vec<f64> = b.iter().zip(&q).map(|(b, q)| b - q).collect();
+        let mut z: Vec<f64> = r.iter().zip(&d).map(|(r, d)| r * d).collect();
+        let mut p = z.clone();
+        let mut rz = sum(&r, &z);
+        let goal = tolerance * sum(b, b).sqrt();
+        let mut iterations = 0;
+        while sum(&r, &r).sqrt() > goal {
+            iterations += 1;
+            gram.times(&p, &mut q);
+            let alpha = rz / sum(&p, &q);
+            for i in 0..b.len() {
+                lambda[i] += alpha * p[i];
+            }
+            for i in 0..b.len() {
+                r[i] -= alpha * q[i];
+            }
+            for i in 0..b.len() {
+                z[i] = r[i] * d[i];
+            }
+            let rz_next = sum(&r, &z);
+            let beta = rz_next / rz;
+            rz = rz_next;
+            for i in 0..b.len() {
+                p[i] = z[i] + beta * p[i];
+            }
+        }
+        (lambda, iterations)
+    }
+
+    #[test]
+    fn the_fused_pass_gives_the_textbook_iterates_bitwise() {
+        let rows = chain(300);
+        let gram = GramSolver::default().assemble(&rows).unwrap();
+        let b: Vec<f64> = (0..300)
+            .map(|i| ((i * 11) % 17) as f64 * 0.3 - 2.0)
+            .collect();
+        for tolerance in [1e-5, 1e-14] {
+            let (expected, iterations) = textbook_cg(&gram, &b, tolerance);
+            let mut lambda = b.clone();
+            let outcome = solve_jacobi_cg(&gram, &mut lambda, tolerance, 200);
+            assert!(outcome.converged && iterations > 3, "{outcome:?}");
+            assert_eq!(outcome.iterations, iterations, "tolerance {tolerance}");
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&lambda), bits(&expected), "tolerance {tolerance}");
+        }
     }
 }

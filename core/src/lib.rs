@@ -26,7 +26,7 @@ pub mod force;
 pub mod generator;
 /// Geometry kernels with exact gradients.
 pub mod geometry;
-/// Conjugate gradients on Gram systems, preconditioned by a nearby factor.
+/// Jacobi-preconditioned conjugate gradients on assembled Gram systems.
 pub mod gram_cg;
 /// The constrained Hessian as a matrix-free operator (finite differences of exact gradients).
 pub mod hessian;
