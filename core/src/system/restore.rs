@@ -16,7 +16,8 @@
 //! iteration instead of 2.02).
 //!
 //! Either way the iteration stops only once every residual is within its tolerance, after one
-//! extra step (or at 1e-3 of the tolerance): the exactness of the constraints is not traded.
+//! extra step (or at [`SETTLED`] of the tolerance): the exactness of the constraints is not
+//! traded.
 //! Which matrix a step uses depends only on the states the run went through, so a run is
 //! deterministic and independent of the thread count.
 
@@ -39,6 +40,16 @@ const CHORD_START: f64 = 1e-4;
 /// The largest ratio |g| after / before a chord step for which the next step may be a chord step
 /// too; a slower one hands over to Newton steps (whose contraction is quadratic).
 const CHORD_CONTRACTION: f64 = 1.0 / 30.0;
+
+/// A residual within this fraction of its tolerance needs no extra step: the step taken above
+/// it brings a residual that is just within the tolerance down by 1e3 or more, while below it
+/// the step mostly moves round-off. (Measured with the preconditioned L-BFGS: most
+/// restorations of the (12,0) shell reached 3e-15 to 5e-15 and those of the (32,0) shell about
+/// 2e-14, against the volume constraint's default tolerance of 1e-12, and an extra step at
+/// 1e-3 of the tolerance then left them where they were; this fraction saves that step, 0.73 of
+/// 4.40 Gram solves per iteration on (12,0); the largest volume errors at the end of the
+/// (12,0), (23,0) and (32,0) relaxations were then 1.7e-14, 1.4e-14 and 2.9e-14.)
+const SETTLED: f64 = 0.1;
 
 /// Relative residual to which a Newton step's Gram system is solved: far below the 1e-3 or so
 /// by which a Newton step near the manifold contracts |g|, so the iteration stays quadratic.
@@ -105,7 +116,7 @@ impl System {
             // Within tolerance: one extra step, after which the Newton phase's rows at the
             // final state confirm the residuals (evaluating them here too would be redundant).
             let within = worst.residual.abs() <= worst.tolerance;
-            if within && worst.residual.abs() <= 1e-3 * worst.tolerance {
+            if within && worst.residual.abs() <= SETTLED * worst.tolerance {
                 return Ok(Chord::Converged);
             }
             let largest = g.iter().fold(0.0, |m: f64, r| m.max(r.abs()));
@@ -153,7 +164,7 @@ impl System {
             }
             // One extra iteration once within tolerance: Newton then sits at round-off level.
             if worst.residual.abs() <= worst.tolerance {
-                if converged_once || worst.residual.abs() <= 1e-3 * worst.tolerance {
+                if converged_once || worst.residual.abs() <= SETTLED * worst.tolerance {
                     return Ok(Some(worst));
                 }
                 converged_once = true;

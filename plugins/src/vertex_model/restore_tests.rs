@@ -158,3 +158,37 @@ fn projections_at_unchanged_positions_reuse_rows_and_factor_and_equal_a_fresh_sy
     let spent = system.profile().since(&before);
     assert_eq!((spent.rows.calls, spent.factorize.calls), (1, 1));
 }
+
+/// The plate scaled about the origin so every cell's volume is 1 + `residual` (to first order).
+fn inflated(x: &[V3], residual: f64) -> Vec<V3> {
+    let factor = 1.0 + residual / 3.0;
+    x.iter().map(|p| p * factor).collect()
+}
+
+#[test]
+fn a_residual_within_a_tenth_of_the_tolerance_takes_no_extra_step_and_one_above_it_does() {
+    let (mut system, x) = plate();
+    let tolerance = 1e-12;
+    // Above a tenth of the tolerance (but within it): one extra step, down to round-off.
+    let mut trial = inflated(&x, 0.5 * tolerance);
+    let before_worst = system.worst_residual(&trial).unwrap().residual.abs();
+    assert!(
+        before_worst > 0.1 * tolerance && before_worst <= tolerance,
+        "{before_worst:e}"
+    );
+    let start = trial.clone();
+    let worst = system.restore(&mut trial, 1).unwrap().unwrap();
+    assert_ne!(trial, start, "an extra step was taken");
+    assert!(worst.residual.abs() < 0.02 * tolerance, "{worst:?}");
+    // Within a tenth of the tolerance: settled, no step.
+    let mut trial = inflated(&x, 0.05 * tolerance);
+    let before_worst = system.worst_residual(&trial).unwrap().residual.abs();
+    assert!(
+        before_worst <= 0.1 * tolerance && before_worst > 1e-15,
+        "{before_worst:e}"
+    );
+    let start = trial.clone();
+    let worst = system.restore(&mut trial, 2).unwrap().unwrap();
+    assert_eq!(trial, start, "no step");
+    assert!(worst.residual.abs() <= 0.1 * tolerance, "{worst:?}");
+}
