@@ -40,6 +40,11 @@ impl FaceTerms {
         Self::build(index, positions, true)
     }
 
+    /// Whether these terms hold the neighbour differences ([`Self::with_differences`]).
+    pub fn has_differences(&self) -> bool {
+        !self.differences.is_empty() || self.centroid.is_empty()
+    }
+
     /// Face `f`'s neighbour differences (empty unless built with them).
     pub fn differences(&self, index: &MeshIndex, f: usize) -> &[V3] {
         if self.differences.is_empty() {
@@ -131,7 +136,8 @@ mod tests {
                 (plain.centroid[f], plain.area[f]),
                 (terms.centroid[f], terms.area[f])
             );
-            assert!(plain.differences(&index, f).is_empty());
+            assert!(plain.differences(&index, f).is_empty() && !plain.has_differences());
+            assert!(terms.has_differences());
             let expected: Vec<V3> = (0..m)
                 .map(|i| points[(i + 1) % m] - points[(i + m - 1) % m])
                 .collect();

@@ -103,7 +103,8 @@ pub fn cell_volume_with_gradient(
 
 /// [`cell_volume_with_gradient`] from faces' shared terms (`terms` built
 /// [`with_differences`](FaceTerms::with_differences) at the same positions): bitwise the same
-/// volume and gradient, without recomputing a face for each cell that shares it.
+/// volume and gradient, without recomputing a face for each cell that shares it. Panics if
+/// `terms` lack the differences (a gradient without them would be silently wrong).
 pub fn cell_volume_with_gradient_from(
     terms: &FaceTerms,
     index: &MeshIndex,
@@ -111,6 +112,10 @@ pub fn cell_volume_with_gradient_from(
     cell: usize,
     gradient: &mut Vec<V3>,
 ) -> f64 {
+    assert!(
+        terms.has_differences(),
+        "cell_volume_with_gradient_from needs FaceTerms::with_differences"
+    );
     gradient.clear();
     gradient.resize(index.cell_vertices(cell).len(), V3::zeros());
     let o = origin(index, positions, cell);

@@ -44,11 +44,12 @@ const CHORD_CONTRACTION: f64 = 1.0 / 30.0;
 /// A residual within this fraction of its tolerance needs no extra step: the step taken above
 /// it brings a residual that is just within the tolerance down by 1e3 or more, while below it
 /// the step mostly moves round-off. (Measured with the preconditioned L-BFGS: most
-/// restorations of the (12,0) shell reached 3e-15 to 5e-15 and those of the (32,0) shell about
-/// 2e-14, against the volume constraint's default tolerance of 1e-12, and an extra step at
-/// 1e-3 of the tolerance then left them where they were; this fraction saves that step, 0.73 of
-/// 4.40 Gram solves per iteration on (12,0); the largest volume errors at the end of the
-/// (12,0), (23,0) and (32,0) relaxations were then 1.7e-14, 1.4e-14 and 2.9e-14.)
+/// restorations of the (12,0) shell reached 3e-15 to 5e-15, against the volume constraint's
+/// default tolerance of 1e-12, and the extra step that the old fraction 1e-3 then asked for
+/// left them at 3e-15 to 4e-15; the (32,0) shell ends at volume errors of 2.9e-14 either way.
+/// This fraction saves that step, 0.73 of 4.40 Gram solves per iteration on (12,0); the largest
+/// volume errors at the end of the (12,0), (23,0) and (32,0) relaxations were then 1.7e-14,
+/// 1.4e-14 and 2.9e-14.)
 const SETTLED: f64 = 0.1;
 
 /// Relative residual to which a Newton step's Gram system is solved: far below the 1e-3 or so
