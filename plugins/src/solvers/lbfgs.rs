@@ -9,16 +9,19 @@
 //! restored and checked (finite, restored, no new inverted face) and needs
 //! E ≤ E₀ + c₁·a·gᵀd + `energy_noise`·max(|E₀|, 1); a trial point's energy is evaluated with its
 //! gradient, which an accepted trial (most are: the unit step near convergence) then reuses.
-//! The first trial is a = 1, shortened so no vertex moves more than `max_step`. A failed search
-//! clears the memory and retries along −γg; failing that too stops the run.
+//! The first trial is a = 1, shortened so no vertex moves more than `max_step` (preconditioned:
+//! only while no curvature pair is stored, see below). A failed search clears the memory and
+//! retries along −γg; failing that too stops the run.
 //!
 //! With `preconditioner: "laplacian"`, H₀ = γP⁻¹ with P the shifted graph Laplacian of the mesh
 //! ([`LaplacianPreconditioner`]), γ = sᵀy/yᵀP⁻¹y: the soft long-wavelength modes that make the
-//! plain solver's iteration count grow with the tissue are rescaled (on the (12,0) shell 39
-//! instead of 124 steps to max force 1e-7, on the (23,0) one 59 instead of 269). It is meant
-//! for relaxations at a fixed topology (static shapes, sweeps): its smooth first steps can
-//! carry a short edge past a T1 threshold's reach (in `plate_t1.ron` the four defects' edges
-//! collapse to a kink without a T1 and the run stalls where plain L-BFGS swaps them at step 2).
+//! plain solver's iteration count grow with the tissue are rescaled (on the (12,0) shell 37
+//! instead of 141 steps to max force 1e-7, on the (23,0) one 53 instead of 308). Once a pair is
+//! stored, γP⁻¹ sets the steps' length and `max_step` no longer caps them (capped at the default
+//! 0.1, the (32,0) shell took 93 steps instead of 77). It is meant for relaxations at a fixed
+//! topology (static shapes, sweeps): its smooth first steps can carry a short edge past a T1
+//! threshold's reach (in `plate_t1.ron` the four defects' edges collapse to a kink without a T1
+//! and the run stalls where plain L-BFGS swaps them at step 2).
 
 use std::collections::VecDeque;
 
@@ -45,7 +48,8 @@ pub struct LbfgsParams {
     pub memory: usize,
     /// H0 = initial_step I until the first curvature pair.
     pub initial_step: f64,
-    /// Largest vertex displacement of the first trial point.
+    /// Largest vertex displacement of the first trial point (with the Laplacian preconditioner:
+    /// only while no curvature pair is stored).
     pub max_step: f64,
     /// Sufficient-decrease constant c1 (in (0, 0.5))
     pub armijo: f64,
@@ -192,6 +196,15 @@ impl Lbfgs {
         }
     }
 
+    /// Whether the first trial is shortened to `max_step`: always without the preconditioner;
+    /// with it only while no curvature pair is stored, since γ·P⁻¹ then already scales the
+    /// long-wavelength modes whose steps grow with the tissue (a large shell's first steps
+    /// move every vertex radially by an amount that grows with its radius: capped at 0.1, the
+    /// (32,0) shell took 93 steps to max force 1e-7 instead of 77).
+    fn step_is_capped(&self) -> bool {
+        self.preconditioner.is_none() || self.pairs.is_empty()
+    }
+
     /// Backtracks along `d` from `x`, counting the rejected trials in `backtracks`; a failed
     /// search is a step collapse naming the last vertex displacement tried.
     fn search(
@@ -206,7 +219,11 @@ impl Lbfgs {
         let current = self.current.as_ref().expect("initialize() runs first");
         let slope = -dot(&current.force, d);
         let allowed_noise = p.energy_noise * current.energy.abs().max(1.0);
-        let mut a = (p.max_step / max_norm(d)).min(1.0);
+        let mut a = if self.step_is_capped() {
+            (p.max_step / max_norm(d)).min(1.0)
+        } else {
+            1.0
+        };
         let mut last = Diagnosis::NonFinite {
             what: "search direction",
             step,
@@ -438,6 +455,58 @@ mod tests {
         for scene in [Scene::Shell, Scene::Plate] {
             assert_matches_euler(scene, Box::new(Lbfgs::new(params.clone())), 10.0);
         }
+    }
+
+    /// The largest vertex displacement of each of the first `steps` steps on the 3-0 shell.
+    fn displacements(params: LbfgsParams, steps: usize) -> Vec<f64> {
+        use crate::solvers::test_scenes::build;
+        let (mut system, positions) = build(Scene::Shell);
+        let mut state = SolverState {
+            positions,
+            time: 0.0,
+            time_carry: 0.0,
+            step: 0,
+        };
+        system.restore(&mut state.positions, 0).unwrap();
+        let mut solver = Lbfgs::new(params);
+        solver.initialize(&mut system, &mut state).unwrap();
+        (0..steps)
+            .map(|_| {
+                let before = state.positions.clone();
+                solver.step(&mut system, &mut state).unwrap();
+                state.step += 1;
+                max_norm(&difference(&state.positions, &before))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn max_step_caps_every_plain_step_and_only_the_first_preconditioned_one() {
+        let max_step = 1e-3;
+        // The restoration adds a second-order normal correction to the capped tangent step.
+        let allowed = max_step * 1.01;
+        let plain = displacements(
+            LbfgsParams {
+                max_step,
+                ..LbfgsParams::default()
+            },
+            6,
+        );
+        assert!(plain.iter().all(|d| *d <= allowed), "{plain:?}");
+        let preconditioned = displacements(
+            LbfgsParams {
+                max_step,
+                preconditioner: LbfgsPreconditioner::Laplacian,
+                ..LbfgsParams::default()
+            },
+            6,
+        );
+        assert!(preconditioned[0] <= allowed, "{preconditioned:?}");
+        // Once a curvature pair is stored, γ·P⁻¹ sets the step: far longer than the cap here.
+        assert!(
+            preconditioned[1..].iter().any(|d| *d > 10.0 * max_step),
+            "{preconditioned:?}"
+        );
     }
 
     #[test]
