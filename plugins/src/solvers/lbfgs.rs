@@ -197,10 +197,9 @@ impl Lbfgs {
     }
 
     /// Whether the first trial is shortened to `max_step`: always without the preconditioner;
-    /// with it only while no curvature pair is stored, since γ·P⁻¹ then already scales the
-    /// long-wavelength modes whose steps grow with the tissue (a large shell's first steps
-    /// move every vertex radially by an amount that grows with its radius: capped at 0.1, the
-    /// (32,0) shell took 93 steps to max force 1e-7 instead of 77).
+    /// with it only while no curvature pair is stored, since γ·P⁻¹ then sets the step's
+    /// length. (On large shells the cap cut the preconditioned steps short: capped at 0.1 on
+    /// every step, the (32,0) shell took 93 steps to max force 1e-7 instead of 77.)
     fn step_is_capped(&self) -> bool {
         self.preconditioner.is_none() || self.pairs.is_empty()
     }
