@@ -458,15 +458,7 @@ mod tests {
 
     /// The largest vertex displacement of each of the first `steps` steps on the 3-0 shell.
     fn displacements(params: LbfgsParams, steps: usize) -> Vec<f64> {
-        use crate::solvers::test_scenes::build;
-        let (mut system, positions) = build(Scene::Shell);
-        let mut state = SolverState {
-            positions,
-            time: 0.0,
-            time_carry: 0.0,
-            step: 0,
-        };
-        system.restore(&mut state.positions, 0).unwrap();
+        let (mut system, mut state) = crate::solvers::test_scenes::start(Scene::Shell);
         let mut solver = Lbfgs::new(params);
         solver.initialize(&mut system, &mut state).unwrap();
         (0..steps)

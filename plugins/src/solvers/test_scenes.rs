@@ -70,8 +70,8 @@ fn assert_unit_volumes(system: &System, x: &[Vector3<f64>], step: usize) {
     }
 }
 
-/// Relaxes `scene` with `solver` to `MAX_FORCE`, checking the volumes at every step.
-pub fn relax(scene: Scene, mut solver: Box<dyn Solver>, max_steps: usize) -> Relaxed {
+/// `scene`'s system and its restored start, as a solver's state at step 0.
+pub fn start(scene: Scene) -> (System, SolverState) {
     let (mut system, positions) = build(scene);
     let mut state = SolverState {
         positions,
@@ -80,6 +80,12 @@ pub fn relax(scene: Scene, mut solver: Box<dyn Solver>, max_steps: usize) -> Rel
         step: 0,
     };
     system.restore(&mut state.positions, 0).unwrap();
+    (system, state)
+}
+
+/// Relaxes `scene` with `solver` to `MAX_FORCE`, checking the volumes at every step.
+pub fn relax(scene: Scene, mut solver: Box<dyn Solver>, max_steps: usize) -> Relaxed {
+    let (mut system, mut state) = start(scene);
     let mut report = solver.initialize(&mut system, &mut state).unwrap();
     assert_unit_volumes(&system, &state.positions, 0);
     while report.max_force >= MAX_FORCE {
